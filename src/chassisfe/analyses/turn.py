@@ -29,7 +29,9 @@ from .steering import rack_range, rack_travel_for_radius
 
 @dataclass(frozen=True)
 class TurnOptions:
-    """SI. ``radius`` > 0; ``direction`` "right" or "left"; ``angle`` of the turn (rad)."""
+    """SI. ``radius`` > 0; ``direction`` "right" or "left"; ``angle`` of the turn (rad);
+    ``tyre`` "connector" (6.2.1), "rolling" (6.2.2, friction ``mu``, full friction at the slip
+    velocity ``slip_zone``) or "slip" (the Magic Formula, 7.2.1; ``analyses/wheel_turn.py``)."""
 
     speed: float = 11.176
     radius: float = 30.0
@@ -42,6 +44,9 @@ class TurnOptions:
     turn_step: float = 0.005
     ramp_step: float = 0.02
     kinematics: str = "thesis"
+    tyre: str = "connector"
+    mu: float = 1.0
+    slip_zone: float = 0.05
     n_modes: int = 20
     mesh: MeshOptions = MeshOptions()
     chassis_damping: float = 2e-4
@@ -161,6 +166,10 @@ class TurnResult:
 
 
 def run(vehicle: Vehicle, options: TurnOptions = TurnOptions(), progress=None) -> TurnResult:
+    if options.tyre != "connector":
+        from . import wheel_turn
+
+        return wheel_turn.run(vehicle, options, progress)
     rack = steering_input(vehicle, options)       # before the (slow) build: bad input fails fast
     _bump.choose_exudyn_module(options.fast_module)
     t0 = time.perf_counter()
@@ -211,7 +220,7 @@ def dataset(vm, r: TurnRun, bulkheads=()) -> xr.Dataset:
     ds.attrs.update({"turn_start_s": m.turn_start, "steer_start_s": m.turn_start - m.steer_time,
                      "radius_m": m.radius, "lateral_acceleration_m_per_s2":
                      m.lateral_acceleration, "front_corners": " ".join(r.front),
-                     "kinematics": m.kinematics,
+                     "kinematics": getattr(m, "kinematics", "force-driven"),
                      "steer": "upright z-rotation minus chassis yaw (+ nose right)",
                      "yaw": "chassis yaw about SAE z (+ right turn)"})
     return ds

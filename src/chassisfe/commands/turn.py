@@ -1,5 +1,5 @@
-"""``chassisfe turn``: the connector-tyre constant-radius turn (thesis 6.2.1) on the flexible
-multibody vehicle."""
+"""``chassisfe turn``: the constant-radius turn on the flexible multibody vehicle, on connector
+tyres (thesis 6.2.1), rolling tyres (6.2.2) or Magic Formula slip tyres (7.2.1)."""
 
 from __future__ import annotations
 
@@ -14,15 +14,19 @@ from ..io.outdir import staged_output
 from ..io.results import save
 from ..io.vehicle_folder import load_vehicle
 from ._common import command_line, console, step, user_errors, write_json
+from .bump import _run_with_progress
 
-TYRES = ("connector",)
+TYRES = ("connector", "rolling", "slip")
 
 
 def register(app: typer.Typer) -> None:
     @app.command()
     def turn(
         example: Path = typer.Argument(..., help="vehicle folder (vehicle.yaml, suspension.yaml)"),
-        tyre: str = typer.Option("connector", help="tyre model (connector; others not yet)"),
+        tyre: str = typer.Option("connector", help="tyre model: connector (6.2.1), rolling "
+                                 "(rigid disc with friction, 6.2.2) or slip (Magic Formula, "
+                                 "force-driven, 7.2.1)"),
+        mu: float = typer.Option(1.0, help="friction coefficient of the rolling tyre"),
         speed: float = typer.Option(11.176, help="speed (m/s)"),
         radius: float = typer.Option(None, help="turn radius (m); or give --accel"),
         accel: float = typer.Option(None, help="lateral acceleration (m/s^2): R = v^2/a"),
@@ -34,7 +38,8 @@ def register(app: typer.Typer) -> None:
         variant: str = typer.Option("base", help="chassis variant"),
         ramp: float = typer.Option(5.0, help="time to reach the speed (s)"),
         hold: float = typer.Option(4.5, help="time at speed before steering (s)"),
-        steer_time: float = typer.Option(0.5, "--steer-time", help="rack ramp time (s)"),
+        steer_time: float = typer.Option(None, "--steer-time", help="rack ramp time (s); "
+                                         "0.5 on connector tyres, 1.0 on wheels"),
         turn_step: float = typer.Option(0.005, "--turn-step", help="time step in the turn (s)"),
         modes: int = typer.Option(20, help="fixed-interface chassis modes"),
         order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
@@ -47,8 +52,15 @@ def register(app: typer.Typer) -> None:
 
         with user_errors():
             if tyre not in TYRES:
-                raise InputError(f"--tyre {tyre} is not implemented yet (only: connector)",
+                raise InputError(f"--tyre {tyre} is not one of {', '.join(TYRES)}",
                                  field="tyre")
+            if tyre == "slip":
+                raise InputError("--tyre slip: the Magic Formula turn does not converge yet "
+                                 "(issue 7)", field="tyre")
+            if steer_time is None:
+                steer_time = 0.5 if tyre == "connector" else 1.0
+            if not mu > 0:
+                raise InputError("--mu must be > 0", field="mu")
             if (radius is None) == (accel is None):
                 raise InputError("give one of --radius or --accel", field="radius")
             if speed <= 0 or angle <= 0 or ramp <= 0 or hold < 0 or steer_time < 0:
@@ -65,14 +77,13 @@ def register(app: typer.Typer) -> None:
             options = analysis.TurnOptions(
                 speed=speed, radius=radius, direction=direction, angle=math.radians(angle),
                 ramp_time=ramp, hold_time=hold, steer_time=steer_time, turn_step=turn_step,
-                kinematics=kinematics, n_modes=modes,
+                kinematics=kinematics, n_modes=modes, tyre=tyre, mu=mu,
                 mesh=MeshOptions(order=order, elements_per_member=elements))
             with step("steering input (Eq. 6.4)"):
                 rack = analysis.steering_input(vehicle, options)
             console.print(f"  R = {radius:.3f} m, a = {speed ** 2 / radius:.3f} m/s^2, rack "
                           f"{rack * 1e3:+.3f} mm", highlight=False)
-            with step("turn manoeuvre"):
-                result = analysis.run(vehicle, options)
+            result = _run_with_progress(analysis, vehicle, options)
             with step(f"writing {out}"), staged_output(out) as stage:
                 save(result.dataset, stage / "history.nc")
                 analysis.plot_turn(result.dataset, stage, f"{vehicle.name} ({vehicle.variant})")
@@ -80,9 +91,13 @@ def register(app: typer.Typer) -> None:
                 summary["command"] = command_line()
                 write_json(stage / "summary.json", summary)
         s = summary
+        lat = s.get("steady_lateral_acceleration_front_m_per_s2",
+                    s.get("steady_lateral_acceleration_m_per_s2"))
+        lat = ", ".join(f"{k} {v:.3f}" for k, v in lat.items()) if isinstance(lat, dict) else \
+            f"{lat:.3f}"
         console.print(f"  {s['steps']} steps, {s['simulated_s']:.3f} s simulated, wall "
                       f"{s['wall_s']['total_s'] + s['wall_s']['build_s']:.1f} s; steady lateral "
-                      f"acceleration {s['steady_lateral_acceleration_front_m_per_s2']} "
+                      f"acceleration {lat} m/s^2 "
                       f"(v^2/R = {s['lateral_acceleration_eq_6_5_m_per_s2']:.3f}); roll "
                       f"{s['roll_deg']['change']:+.3f} deg, pitch {s['pitch_deg']['change']:+.3f}"
                       " deg over the turn", highlight=False)

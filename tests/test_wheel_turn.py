@@ -1,0 +1,110 @@
+"""The rolling-tyre constant-radius turn (thesis 6.2.2): straight-line speed = omega r (Eq.
+6.10), the steady lateral acceleration = v^2 / R, roll towards the outside, left/right mirror
+symmetry, the friction events, the command line. Short manoeuvres on a coarse chassis mesh."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from chassisfe.analyses.turn import TurnOptions, run
+from chassisfe.analyses.wheel_turn import _wheel_events
+from chassisfe.cli import app
+from chassisfe.fe.mesh import MeshOptions
+from chassisfe.io.vehicle_folder import load_vehicle
+
+pytest.importorskip("exudyn")
+
+EXAMPLE = Path(__file__).parents[1] / "examples" / "fsae2012"
+# mu = 1.5: the front-wheel drive of the speed ramp (4 m/s^2 on the front axle's share of the
+# weight) stays inside the friction circle, so the wheels roll without sliding
+ROLLING = TurnOptions(speed=8.0, radius=15.0, angle=math.radians(40), ramp_time=2.0,
+                      hold_time=0.5, steer_time=0.5, tyre="rolling", mu=1.5,
+                      kinematics="rigid", mesh=MeshOptions(order=1, elements_per_member=2))
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return load_vehicle(EXAMPLE)
+
+
+@pytest.fixture(scope="module")
+def right(vehicle):
+    return run(vehicle, ROLLING)
+
+
+@pytest.fixture(scope="module")
+def left(vehicle):
+    return run(vehicle, replace(ROLLING, direction="left"))
+
+
+def test_straight_line_speed_is_omega_r(right):
+    assert right.completed
+    s = right.straight_line_speed()
+    v = s["chassis_m_per_s"]
+    assert v == pytest.approx(8.0, rel=0.01)               # the car reached its speed
+    for c in ("LF", "RF", "LR", "RR"):                      # driven and free wheels roll
+        assert s[f"{c}_omega_r_m_per_s"] == pytest.approx(v, rel=0.005)
+
+
+def test_steady_lateral_acceleration_is_v2_over_r(right):
+    m = right.chassis_motion()
+    assert m["lateral_acceleration_m_per_s2"] == pytest.approx(8.0 ** 2 / 15.0, rel=0.03)
+    assert m["radius_m"] == pytest.approx(15.0, rel=0.03)
+    t_turn = right.dataset.attrs["turn_start_s"]
+    assert not [e for e in right.events if e.kind == "diverged"]
+    # the step in the ramp's acceleration at its start (t = 1 s) briefly unloads and slides
+    # the driven front wheels (reported); in the turn nothing slides or lifts
+    turn = [e for e in right.events if e.time >= t_turn]
+    assert not [e for e in turn if e.kind in ("sliding", "wheel_lift")]
+    use = right.dataset["friction_use"].values[right.steady_window()]
+    assert use.max() < 0.9
+
+
+def test_rolls_to_the_outside_and_the_tyres_hold_the_car_on_its_circle(right):
+    s = right.summary()
+    assert s["roll_deg"]["change"] < -0.1                    # right turn: left side down
+    ds = right.dataset
+    steady = right.steady_window()
+    # Newton's second law across the car: the tyres' forces across the chassis (each wheel's
+    # heading turned by its steer) = M v^2 / R of the measured motion. The rigid tyres fight
+    # each other (the steering is not exact Ackermann: the inside front wheel pushes out),
+    # so only the sum is checked.
+    d = ds["steer"].values[steady]
+    lateral = ds["tyre_fx"].values[steady] * np.sin(d) + ds["tyre_fy"].values[steady] * np.cos(d)
+    m = right.chassis_motion()
+    assert lateral.sum(axis=1).mean() == pytest.approx(
+        ds.attrs["vehicle_mass_kg"] * m["lateral_acceleration_m_per_s2"], rel=0.03)
+    fz = ds["tyre_fz"].values[steady].mean(axis=0)
+    corners = list(ds["corner"].values)
+    assert fz[corners.index("LF")] > fz[corners.index("RF")]   # load moves to the outside
+    assert fz[corners.index("LR")] > fz[corners.index("RR")]
+
+
+def test_left_turn_mirrors_the_right(right, left):
+    a, b = right.chassis_motion(), left.chassis_motion()
+    assert b["lateral_acceleration_m_per_s2"] == pytest.approx(
+        a["lateral_acceleration_m_per_s2"], rel=0.01)
+    ra, rb = right.summary()["roll_deg"]["change"], left.summary()["roll_deg"]["change"]
+    assert rb == pytest.approx(-ra, rel=0.02)
+
+
+def test_friction_limit_and_sliding_are_reported(right):
+    ds = right.dataset
+    events = _wheel_events(ds, ds.attrs["switch_to_wheels_s"], 0.2, 8.0 ** 2 / 15.0,
+                           ds.attrs["turn_start_s"])
+    kinds = {e.kind for e in events}
+    assert "friction_limit" in kinds            # 4.3 m/s^2 is beyond 0.2 g
+    lim = next(e for e in events if e.kind == "friction_limit")
+    assert lim.time == pytest.approx(ds.attrs["turn_start_s"])
+
+
+def test_cli_rejects_an_unknown_tyre():
+    r = CliRunner().invoke(app, ["turn", str(EXAMPLE), "--tyre", "bogus", "--radius", "15"])
+    assert r.exit_code == 2
+    assert "connector, rolling, slip" in r.output
