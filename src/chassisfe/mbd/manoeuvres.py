@@ -276,6 +276,9 @@ def run_phases(vm: VehicleMBD, manoeuvre, phases: list[Phase], run, rec, t_start
         return True
     vm.mbs.SetPreStepUserFunction(pre_step)
     ss = simulation_settings(rho_inf=manoeuvre.rho_inf)
+    tune = getattr(manoeuvre, "tune_settings", None)
+    if tune is not None:                           # a manoeuvre's own Newton settings
+        tune(ss)
     ss.timeIntegration.startTime = phases[0].t0
     ss.timeIntegration.endTime = t_total
     ss.timeIntegration.numberOfSteps = max(1, int(round((t_total - phases[0].t0)
