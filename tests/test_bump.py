@@ -1,6 +1,7 @@
 """The bump manoeuvre (thesis 6.1) on the multibody vehicle: profile, time steps, trends,
 bad input and the command line. Short manoeuvres on a coarse chassis mesh keep it fast; the
-full 11.5 s manoeuvre runs in benchmarks/bump_speed.py."""
+full 11.5 s manoeuvre runs in benchmarks/bump_speed.py. The example car carries its driver
+and engine (docs/tyres-and-masses.md), as every manoeuvre does by default."""
 
 from __future__ import annotations
 
@@ -177,9 +178,10 @@ def test_no_pitch_from_the_slow_ramp(vehicle):
     accelerating = np.searchsorted(t, 1.95)           # steady under the ramp
     cruising = len(t) - 1
     pitch = ds["pitch"].values
-    assert abs(pitch[accelerating] - pitch[cruising]) < np.radians(0.02)   # measured 0.011 deg
+    # measured 0.0022 deg with driver and engine aboard (the example's default), 0.011 bare
+    assert abs(pitch[accelerating] - pitch[cruising]) < np.radians(0.02)
     springs = ds["spring_dl"].values
-    assert np.abs(springs[accelerating] - springs[cruising]).max() < 0.2e-3  # 0.15 mm
+    assert np.abs(springs[accelerating] - springs[cruising]).max() < 0.2e-3  # 0.05 (0.15) mm
     assert ds["chassis_v"].values[-1, 0] == pytest.approx(2.2352, rel=1e-4)
     assert not r.events
 
@@ -200,7 +202,7 @@ def test_a_manoeuvre_past_the_spring_stops_is_reported(vehicle):
     assert {e.where for e in stops} >= {"LF", "RF"}
     # the stop holds: past 8 mm the travel grows by a fraction of a millimetre only
     dl = r.recorder.array("spring_len", ("LF",))[:, 0] - vm.spring("LF").connector.initial_length
-    assert 0.008 < np.abs(dl).max() < 0.0083     # measured 8.21 mm
+    assert 0.008 < np.abs(dl).max() < 0.0083     # measured 8.16 mm (bare car 8.21 mm)
 
 
 def test_a_diverging_solve_stops_with_time_and_step(vehicle, monkeypatch):

@@ -20,7 +20,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "fsae2012"
-GENERATED = ("nodes.inp", "lines.inp", "vehicle.yaml", "suspension.yaml",
+GENERATED = ("nodes.inp", "lines.inp", "vehicle.yaml", "suspension.yaml", "occupants.yaml",
              "nodes_semimonocoque.inp", "lines_semimonocoque.inp")
 FRAMES = {"base": ("nodes.inp", "lines.inp"),          # the Base steel frame (3.2.1)
           "semimonocoque": ("nodes_semimonocoque.inp", "lines_semimonocoque.inp")}  # 3.3.2

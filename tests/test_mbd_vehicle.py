@@ -1,4 +1,6 @@
-"""The multibody vehicle (mbd/vehicle.py) against the FE model it is built from.
+"""The multibody vehicle (mbd/vehicle.py) against the FE model it is built from, for the
+thesis's model: the bare chassis on its suspension, no driver and no engine (``occupants=False``;
+tests/test_mbd_occupants.py has them aboard).
 
 (i)   each connector type has one exudyn mapping, with the library's constrained axes, and the
       force outputs are read with the right signs (a body hanging on each kind);
@@ -114,7 +116,7 @@ def test_each_connector_type_maps_once_with_its_axes_and_force_signs(kind):
 
 # (ii) -----------------------------------------------------------------------------------------
 def test_suspension_cut_into_the_thesis_parts(vehicle):
-    vm = build_vehicle_model(vehicle, mesh=COARSE)
+    vm = build_vehicle_model(vehicle, mesh=COARSE, occupants=False)
     layout = suspension_layout(vm)
     parts = {"UCA", "LCA", "UPRIGHT", "PULLROD", "ROCKER", "TIEROD"}
     for corner in vm.corners:
@@ -135,8 +137,9 @@ def test_suspension_cut_into_the_thesis_parts(vehicle):
 
 # (iii) ----------------------------------------------------------------------------------------
 def test_linearised_frequencies_agree_with_the_fe_model_of_the_same_assumptions(vehicle):
-    twin = twin_modes(fe_twin(vehicle, MESH), 14)
-    vm = build_vehicle_mbd(vehicle, MBDOptions(mesh=MESH, gravity=(0.0, 0.0, 0.0)))
+    twin = twin_modes(fe_twin(vehicle, MESH, occupants=False), 14)
+    vm = build_vehicle_mbd(vehicle, MBDOptions(mesh=MESH, gravity=(0.0, 0.0, 0.0),
+                                               occupants=False))
     assert vm.reduction.basis.n_modes >= 20
     f = mbd_frequencies(vm)
     rel = f[:14] / twin.frequencies_hz - 1
@@ -158,14 +161,15 @@ def test_frequencies_agree_with_the_ground_nodes_of_the_manoeuvre(vehicle):
     """Tables 6.2/6.3: ground nodes pinned in U3 and UR3 only (the contact patches slide); the
     rear uprights' yaw is held through their TRANSLATOR tyres, so the car's yaw rides on the
     toe rods' stretch (the elastic roots' axial spring)."""
-    twin = fe_twin(vehicle, MESH)
+    twin = fe_twin(vehicle, MESH, occupants=False)
     m = twin.model
     for corner in twin.corners:
         m.constraints.fix(m.node(f"GROUND-{corner}"), [2, 5], why="Table 6.2")
     fe = solve_modes(m.stiffness(), m.mass(lumped=True), 10, m.reduction(),
                      m.rigid_body_fields(about=m.centre_of_mass()))
     assert fe.n_rigid == 2                            # sliding in x and y
-    vm = build_vehicle_mbd(vehicle, MBDOptions(mesh=MESH, gravity=(0.0, 0.0, 0.0)))
+    vm = build_vehicle_mbd(vehicle, MBDOptions(mesh=MESH, gravity=(0.0, 0.0, 0.0),
+                                               occupants=False))
     f = mbd_frequencies(vm, pinned=("U3", "UR3"))
     rel = f[:8] / fe.frequencies_hz[:8] - 1
     assert np.abs(rel).max() < 0.005, rel             # measured 0.2 %
@@ -174,9 +178,10 @@ def test_frequencies_agree_with_the_ground_nodes_of_the_manoeuvre(vehicle):
 # (iv) -----------------------------------------------------------------------------------------
 def test_rigid_chassis_bounce_and_pitch_against_the_closed_form(vehicle):
     vm = build_vehicle_mbd(vehicle, MBDOptions(mesh=COARSE, gravity=(0.0, 0.0, 0.0),
-                                               rigid_chassis=True, suspension_mass_scale=1e-3))
+                                               rigid_chassis=True, suspension_mass_scale=1e-3,
+                                               occupants=False))
     f = mbd_frequencies(vm, pinned=("U3",))          # contact patches free to slide
-    fe = build_vehicle_model(vehicle, mesh=COARSE)
+    fe = build_vehicle_model(vehicle, mesh=COARSE, occupants=False)
     ratios = {c: motion_ratio(fe.suspension.corner(c)) for c in fe.corners}
     closed, _ = sm.closed_form(fe, ratios)
     # measured +1.6 % and +1.4 %: the tyre acts along the inclined kingpin axis and at its
@@ -185,7 +190,7 @@ def test_rigid_chassis_bounce_and_pitch_against_the_closed_form(vehicle):
     assert f[1] == pytest.approx(closed["pitch"], rel=0.02)
     # with the suspension's real mass the body modes drop (part of it moves with the chassis)
     real = build_vehicle_mbd(vehicle, MBDOptions(mesh=COARSE, gravity=(0.0, 0.0, 0.0),
-                                                 rigid_chassis=True))
+                                                 rigid_chassis=True, occupants=False))
     g = mbd_frequencies(real, pinned=("U3",))
     assert g[0] < f[0] and g[1] < f[1]
 
@@ -193,7 +198,7 @@ def test_rigid_chassis_bounce_and_pitch_against_the_closed_form(vehicle):
 # (v) ------------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def settled(vehicle):
-    vm = build_vehicle_mbd(vehicle, MBDOptions(mesh=COARSE))
+    vm = build_vehicle_mbd(vehicle, MBDOptions(mesh=COARSE, occupants=False))
     return vm, settle(vm)
 
 

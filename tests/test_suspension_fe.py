@@ -30,7 +30,9 @@ def test_fe_motion_ratio_equals_the_kinematic_derivative(vehicle):
 
 
 def test_chassis_on_suspension_modes(vehicle):
-    study = suspension_modal.run(vehicle, 20)
+    """The thesis's model (5.1.3): no driver, no engine (with them aboard, see
+    tests/test_mbd_occupants.py)."""
+    study = suspension_modal.run(vehicle, 20, occupants=False)
     assert study.modes.n_rigid == 0
     for kind in ("heave", "pitch", "roll"):
         assert kind in study.first
@@ -49,7 +51,7 @@ def test_rigid_chassis_ride_modes_against_the_closed_form(vehicle):
     held = replace(suspension, rack=replace(suspension.rack,
                                             stiffness=1000 * suspension.rack.stiffness))
     study = suspension_modal.run(vehicle.with_variant("rigid"), 10, tyre_guides=False,
-                                 suspension=held)
+                                 suspension=held, occupants=False)
     for kind in ("heave", "pitch"):
         fe, closed = study.first[kind][1], study.closed_form_hz[kind]
         assert -0.08 < fe / closed - 1 < 0.0, kind

@@ -11,7 +11,8 @@ script writes, next to itself (or into ``--out``):
   *Semi-monocoque* (3.2.2, 3.3.2);
 - ``nodes_semimonocoque.inp`` and ``lines_semimonocoque.inp``: the *Semi-monocoque*'s own
   geometry, the same frame with a redesigned front (``build_frame(p, "semimonocoque")``);
-- ``suspension.yaml``: the pull-rod double wishbones (docs/suspension-format.md).
+- ``suspension.yaml``: the pull-rod double wishbones (docs/suspension-format.md);
+- ``occupants.yaml``: the driver and the engine (thesis 7.2.2, docs/tyres-and-masses.md).
 
 Axes are SAE J670 as in the thesis (3.1): x forward, y to the driver's right, z down. The
 origin is on the ground plane, on the car's centreline, directly below the rear bulkhead
@@ -25,7 +26,8 @@ can be compared with a fresh run (tests/test_example_geometry.py).
 The work is split over the modules beside this script: ``params.py`` (:class:`Params` and its
 checks), ``builder.py`` (node sets, member groups, section keys), ``frame.py`` (the frame),
 ``semimonocoque.py`` (the redesigned front), ``panels.py`` (panels and variants),
-``suspension.py`` (hardpoints, suspension.yaml) and ``writers.py`` (the Appendix B files).
+``suspension.py`` (hardpoints, suspension.yaml), ``occupants.py`` (driver and engine) and
+``writers.py`` (the Appendix B files).
 This one writes the files.
 
 Run: ``python examples/fsae2012/generate.py [--out DIR]``. Plain Python + numpy.
@@ -44,6 +46,7 @@ if str(HERE) not in sys.path:      # the modules beside this script, run from an
 from builder import FrameBuilder, tube_mass_kg  # noqa: E402
 from frame import FRONTS, build_frame  # noqa: E402
 from panels import SEMI_LINES, SEMI_NODES, panels_text, variants  # noqa: E402
+from occupants import occupants_text  # noqa: E402
 from params import Params  # noqa: E402
 from suspension import CORNERS, corner_pickups, suspension_text, wheel_centre  # noqa: E402
 from writers import fmt_num, fmt_vec, lines_text, nodes_text  # noqa: E402
@@ -79,6 +82,7 @@ def vehicle_text(p: Params, f: FrameBuilder) -> str:
     out += [
         "suspension: suspension.yaml",
         "masses: []",
+        "occupants: occupants.yaml # driver and engine (thesis 7.2.2), docs/tyres-and-masses.md",
     ]
     out += panels_text(p, f)
     out.append("variants:                 # options on the vehicle, selected with --variant")
@@ -93,6 +97,7 @@ def generate(p: Params = Params(), out: Path = HERE) -> dict[str, str]:
     semi, _ = build_frame(p, "semimonocoque")
     files = {"nodes.inp": nodes_text(f), "lines.inp": lines_text(f),
              "vehicle.yaml": vehicle_text(p, f), "suspension.yaml": suspension_text(p, f),
+             "occupants.yaml": occupants_text(f),
              SEMI_NODES: nodes_text(semi, SEMI_TITLE), SEMI_LINES: lines_text(semi, SEMI_TITLE)}
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

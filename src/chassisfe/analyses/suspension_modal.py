@@ -10,6 +10,12 @@ f_roll = sqrt(sum k_w dy^2 / I_xx) / 2 pi (Milliken & Milliken, RCVD, 16.2; dx, 
 sprung centre of mass). The textbook rate assumes the contact patch can scrub; the thesis's
 connector tyre (3.4.6) holds it on the kingpin line, which adds stiffness (and it cannot
 change camber, as 6.2.1 notes): ``run(..., tyre_guides=False)`` is the closed form's model.
+
+The vehicle's occupants (driver, engine, thesis 7.2.2) are part of the model unless
+``occupants=False`` (the thesis's 5.1.3 model had neither): the closed form counts them as sprung
+mass and inertia (the engine's mounts, ~20 Hz, are stiff against the ~3 Hz ride), and a mode
+counts as a chassis mode by the kinetic energy of the chassis and the occupants tied to it by a
+coupling (the driver), not of an engine rattling on its mounts.
 """
 
 from __future__ import annotations
@@ -62,15 +68,18 @@ def pin_ground(vm: VehicleModel) -> None:
 
 
 def sprung_properties(vm: VehicleModel):
-    """Sprung (chassis) mass, centre of mass and inertia about it, from the lumped mass."""
-    m_all = vm.model.mass(lumped=True).diagonal().reshape(-1, 6)[:, 0]
-    idx = vm.sprung_nodes
+    """Sprung mass (chassis and occupants), centre of mass and inertia about it, from the
+    lumped mass (an occupant's own inertia about its centre included)."""
+    diagonal = vm.model.mass(lumped=True).diagonal().reshape(-1, 6)
+    m_all = diagonal[:, 0]
+    idx = np.concatenate([vm.sprung_nodes, vm.occupant_body_nodes()])
     m = m_all[idx]
     x = vm.model.xyz[idx]
     cg = (m[:, None] * x).sum(axis=0) / m.sum()
     d = x - cg
-    ixx = float(np.sum(m * (d[:, 1] ** 2 + d[:, 2] ** 2)))
-    iyy = float(np.sum(m * (d[:, 0] ** 2 + d[:, 2] ** 2)))
+    own = diagonal[idx, 3:].sum(axis=0)             # occupants' I_xx, I_yy, I_zz (chassis: 0)
+    ixx = float(np.sum(m * (d[:, 1] ** 2 + d[:, 2] ** 2)) + own[0])
+    iyy = float(np.sum(m * (d[:, 0] ** 2 + d[:, 2] ** 2)) + own[1])
     return float(m.sum()), cg, ixx, iyy
 
 
@@ -103,12 +112,14 @@ def closed_form(vm: VehicleModel, motion_ratios: dict[str, float]):
 
 
 def run(vehicle: Vehicle, n_modes: int = 20, mesh: MeshOptions = MeshOptions(),
-        tyre_guides: bool = True, suspension=None):
-    """First ``n_modes`` modes of the chassis on its suspension, ground pinned (Table 5.1)."""
+        tyre_guides: bool = True, suspension=None, occupants: bool = True):
+    """First ``n_modes`` modes of the chassis on its suspension, ground pinned (Table 5.1);
+    ``occupants=False`` leaves the driver and the engine out (the thesis's model)."""
     from .kinematics import motion_ratio  # rigid-link kinematics of the same hardpoints
 
     t0 = time.perf_counter()
-    vm = build_vehicle_model(vehicle, suspension, mesh=mesh, tyre_guides=tyre_guides)
+    vm = build_vehicle_model(vehicle, suspension, mesh=mesh, tyre_guides=tyre_guides,
+                             occupants=occupants)
     pin_ground(vm)
     model = vm.model
     K, M = model.stiffness(), model.mass()
@@ -127,7 +138,8 @@ def run(vehicle: Vehicle, n_modes: int = 20, mesh: MeshOptions = MeshOptions(),
     # a mode in which the chassis carries little of the kinetic energy is a wheel-hop or a
     # suspension-member mode, not a chassis mode
     sprung = np.zeros(model.n_dof)
-    sprung[(6 * vm.sprung_nodes[:, None] + np.arange(6)).ravel()] = 1.0
+    carried = np.concatenate([vm.sprung_nodes, vm.occupant_body_nodes(coupled_only=True)])
+    sprung[(6 * carried[:, None] + np.arange(6)).ravel()] = 1.0
     phi = modes.shapes
     share = np.einsum("ij,ij->j", phi * sprung[:, None], M @ (phi * sprung[:, None])) \
         / np.einsum("ij,ij->j", phi, M @ phi)

@@ -93,8 +93,9 @@ def _model(vehicle: Vehicle, suspension: str, mesh: MeshOptions):
         if len(vehicle.stations) < 2:
             raise InputError("at least two twist stations are needed",
                              file=str(vehicle.folder / "vehicle.yaml"), field="stations")
-        # the thesis's twist model: the full suspension without the tyre springs (4.2.2)
-        vm = build_vehicle_model(vehicle, mesh=mesh, tyres=False)
+        # the thesis's twist model: the full suspension without the tyre springs (4.2.2); a
+        # chassis study, so the bare chassis: no driver, no engine
+        vm = build_vehicle_model(vehicle, mesh=mesh, tyres=False, occupants=False)
         model = vm.model
         return model, vm.chassis.chassis_mass(), {c: model.node(c) for c in vm.corners}
     raise InputError(f"unknown corner model {suspension!r} (use connectors or spider)",

@@ -5,11 +5,16 @@ as elastic steel beams (2-node, like B31), bell cranks as solid aluminium rectan
 density gives the equivalent mass, the rack as a stiff beam on TRANSLATOR connectors;
 uprights rigid, carrying the upright, wheel and tyre mass spread evenly over their nodes
 (3.4.5). Connectors map through fe/connectors.py at the reference configuration.
+
+The vehicle's occupants (driver, engine: thesis 7.2.2) are added by
+``occupants_fe.add_occupants``: a mass with inertia at each centre, the driver on a distributing
+coupling to the seat region, the engine on its soft mounts (docs/tyres-and-masses.md).
+``occupants=False`` leaves them out (the thesis's own vehicle model, 6.1).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -24,6 +29,7 @@ from ..model.sections import decode_tube_key
 from ..model.suspension import Suspension, corner_parts, rack_parts
 from ..model.vehicle import Vehicle
 from .chassis import ChassisModel, build_chassis
+from .occupants_fe import OccupantNodes, add_occupants
 
 RACK_MODULUS_SCALE = 100.0   # "elastic properties that make the section act as a rigid body"
 SUSPENSION_MESH = MeshOptions(order=1, elements_per_member=1)
@@ -36,10 +42,19 @@ class VehicleModel:
     connectors: dict[str, Connector]
     corners: tuple[str, ...]
     sprung_nodes: np.ndarray       # chassis nodes (for classification)
+    occupants: dict[str, OccupantNodes] = field(default_factory=dict)   # name -> its nodes
 
     @property
     def model(self):
         return self.chassis.model
+
+    def occupant_body_nodes(self, coupled_only: bool = False) -> np.ndarray:
+        """Nodes of the occupant bodies (the centre node and, for mounts, the body-side mount
+        nodes); ``coupled_only``: only the occupants tied by a coupling (the driver), which
+        move with the chassis, not those on soft mounts."""
+        out = [np.concatenate([[o.body], o.mount_nodes]) for o in self.occupants.values()
+               if not (coupled_only and len(o.mount_nodes))]
+        return np.concatenate(out).astype(np.int64) if out else np.zeros(0, dtype=np.int64)
 
 
 def _section(key, sections, known):
@@ -50,12 +65,14 @@ def _section(key, sections, known):
 
 def build_vehicle_model(vehicle: Vehicle, suspension: Suspension | None = None,
                         mesh: MeshOptions = MeshOptions(), tyres: bool = True,
-                        springs: bool = True, tyre_guides: bool = True) -> VehicleModel:
-    """Chassis + every corner + the rack. ``tyres=False`` leaves out the tyre connectors and
-    ground nodes (the static twist, 4.2.2); ``springs=False`` leaves the AXIAL springs out;
-    ``tyre_guides=False`` keeps each tyre's spring and damper but drops the connector's
-    constraints (an AXIAL spring to the ground node), so the contact patch may scrub: the
-    assumption of the textbook ride-rate closed form."""
+                        springs: bool = True, tyre_guides: bool = True,
+                        occupants: bool = True) -> VehicleModel:
+    """Chassis + every corner + the rack + the vehicle's occupants. ``tyres=False`` leaves out
+    the tyre connectors and ground nodes (the static twist, 4.2.2); ``springs=False`` leaves
+    the AXIAL springs out; ``tyre_guides=False`` keeps each tyre's spring and damper but drops
+    the connector's constraints (an AXIAL spring to the ground node), so the contact patch may
+    scrub: the assumption of the textbook ride-rate closed form; ``occupants=False`` leaves the
+    driver and the engine out (``vehicle.occupants``; none if the vehicle has none)."""
     suspension = suspension or vehicle_suspension(vehicle)
     chassis = build_chassis(vehicle, mesh)
     model = chassis.model
@@ -104,8 +121,9 @@ def build_vehicle_model(vehicle: Vehicle, suspension: Suspension | None = None,
                 c = replace(c, type=CONNECTOR_TYPES["AXIAL"])
             add_connector(model, c)
             connectors[c.name] = c
+    placed = add_occupants(model, vehicle.occupants) if occupants else {}
     return VehicleModel(chassis, suspension, connectors,
-                        tuple(c.name for c in suspension.corners), sprung)
+                        tuple(c.name for c in suspension.corners), sprung, placed)
 
 
 def _with_material(member, material):

@@ -29,10 +29,14 @@ def register(app: typer.Typer) -> None:
         modes: int = typer.Option(20, help="fixed-interface chassis modes (Craig-Bampton)"),
         order: int = typer.Option(2, help="chassis beam order: 1 (2-node) or 2 (3-node)"),
         elements: int = typer.Option(4, help="chassis elements per member"),
+        no_occupants: bool = typer.Option(False, "--no-occupants",
+                                          help="leave the driver and the engine out (the "
+                                               "thesis's model, 6.1)"),
     ):
         """Gravity settle, speed ramp and bump on the multibody vehicle (FFRF chassis with
-        Craig-Bampton modes, connector tyres). Writes history.nc, plots like Figs. 6.4-6.11,
-        pickup loads and summary.json; warns about spring stops, wheel lift, divergence."""
+        Craig-Bampton modes, connector tyres; the vehicle's driver and engine aboard unless
+        --no-occupants). Writes history.nc, plots like Figs. 6.4-6.11, pickup loads and
+        summary.json; warns about spring stops, wheel lift, divergence."""
         from ..analyses import bump as analysis
         from ..mbd.plots import plot_all
 
@@ -42,6 +46,10 @@ def register(app: typer.Typer) -> None:
                                          "and after >= 0")
             with step("reading the vehicle"):
                 vehicle = load_vehicle(example).with_variant(variant)
+                if no_occupants:
+                    vehicle = vehicle.without_occupants()
+            console.print(f"  occupants: {', '.join(vehicle.occupants.names) or 'none'}",
+                          highlight=False)
             options = BumpOptions(speed=speed, height=height * 1e-3, length=length * 1e-3,
                                   ramp_time=ramp, hold_time=hold, after=after, n_modes=modes,
                                   mesh=MeshOptions(order=order, elements_per_member=elements))
@@ -51,6 +59,7 @@ def register(app: typer.Typer) -> None:
                 plot_all(result.dataset, stage, f"{vehicle.name} ({vehicle.variant})")
                 summary = result.summary()
                 summary["command"] = command_line()
+                summary["occupants"] = list(vehicle.occupants.names)
                 write_json(stage / "summary.json", summary)
             _report(result, summary, out)
 

@@ -74,21 +74,26 @@ def write_modal_outputs(stage: Path, study, extra_summary: dict | None = None,
     write_json(stage / "summary.json", summary)
 
 
-def _suspension_modal(vehicle, modes: int, mesh: MeshOptions, out: Path) -> None:
+def _suspension_modal(vehicle, modes: int, mesh: MeshOptions, out: Path,
+                      occupants: bool = True) -> None:
     from ..analyses import suspension_modal
     from ..analyses.classify import SUSPENSION_KINDS
 
-    with step(f"modes of the chassis on its suspension ({modes})"):
-        study = suspension_modal.run(vehicle, modes, mesh)
+    aboard = vehicle.occupants.names if occupants else ()
+    with step(f"modes of the chassis on its suspension ({modes}), occupants: "
+              f"{', '.join(aboard) or 'none'}"):
+        study = suspension_modal.run(vehicle, modes, mesh, occupants=occupants)
     rows = [[k, f"{study.first[k][1]:.2f}" if k in study.first else "-", f"{f:.2f}"]
             for k, f in study.closed_form_hz.items()]
-    text = ("\n## Rigid-chassis closed form (wheel rate k MR^2 in series with the tyre)\n\n"
+    text = (f"\nOccupants: {', '.join(aboard) or 'none'} (docs/tyres-and-masses.md).\n"
+            "\n## Rigid-chassis closed form (wheel rate k MR^2 in series with the tyre)\n\n"
             "The connector tyre holds each contact patch on its kingpin line (3.4.6), which "
             "the textbook wheel rate ignores; see docs/suspension-modes.md.\n\n"
             + markdown(["mode", "FE (Hz)", "closed form (Hz)"], rows))
     with step(f"writing {out}"), staged_output(out) as stage:
         write_modal_outputs(stage, study, {"closed_form_hz": study.closed_form_hz,
                                            "motion_ratios": study.motion_ratios,
+                                           "occupants": list(aboard),
                                            "wheel_rates_n_per_mm": {
                                                k: v / 1e3 for k, v in
                                                study.wheel_rates_n_per_m.items()}},
@@ -125,16 +130,21 @@ def register(app: typer.Typer) -> None:
         with_suspension: bool = typer.Option(False, "--with-suspension",
                                              help="the chassis on its suspension, ground "
                                                   "nodes pinned (Table 5.1)"),
+        no_occupants: bool = typer.Option(False, "--no-occupants",
+                                          help="with --with-suspension: leave the driver and "
+                                               "the engine out (the thesis's model)"),
     ):
         """Free-free modes of a chassis (torsion, lateral bending, bending), or with
         --with-suspension the modes of the chassis on its suspension (heave, pitch, roll and
-        the interaction modes); CSV, Markdown, NetCDF, VTK and PNG."""
+        the interaction modes) with the vehicle's driver and engine unless --no-occupants;
+        CSV, Markdown, NetCDF, VTK and PNG."""
         with user_errors():
             mesh = MeshOptions(order=order, elements_per_member=elements)
             if with_suspension:
                 if example is None:
                     raise typer.BadParameter("--with-suspension needs a vehicle folder")
-                _suspension_modal(load_vehicle(example).with_variant(variant), modes, mesh, out)
+                _suspension_modal(load_vehicle(example).with_variant(variant), modes, mesh, out,
+                                  occupants=not no_occupants)
                 return
             with step("reading the model"):
                 _, source, name = load_source(example, nodes, lines, units, material, variant)

@@ -50,7 +50,9 @@ def register(app: typer.Typer) -> None:
                     studies.append(run_free_free(v, modes, mesh))
                 if vehicle.suspension_file:
                     with step(f"{v.variant}: modes on the suspension"):
-                        on_suspension.append(suspension_modal.run(v, modes, mesh))
+                        # the thesis's Table 5.7 model: no driver, no engine (6.1)
+                        on_suspension.append(suspension_modal.run(v, modes, mesh,
+                                                                  occupants=False))
             with step(f"writing {out}"), staged_output(out) as stage:
                 _write(stage, vehicle, twists, studies, spiders, on_suspension)
             for s, t in zip(studies, twists):

@@ -14,10 +14,12 @@ import numpy as np
 from ..errors import InputError
 from ..model.frame import Frame, PointMass
 from ..model.materials import IsotropicMaterial, material
+from ..model.occupants import Occupants
 from ..model.sections import BeamSection, decode_tube_key
 from ..model.vehicle import Corner, Station, Variant, Vehicle
 from ..units import length_factor
 from .appendix_b import read_lines, read_nodes
+from .occupants_file import load_occupants
 from .yaml_doc import YamlDoc
 
 
@@ -144,6 +146,31 @@ def _check_names(doc: _Yaml, frame: Frame, stations, corners, variant: str) -> N
                                 "in its node file", "variants", variant, "nodes")
 
 
+def _occupants(doc: _Yaml, folder: Path, frame: Frame, units: str, variants) -> Occupants:
+    """``occupants: occupants.yaml`` (docs/tyres-and-masses.md): the driver and the engine,
+    read in the vehicle's units and checked against the frame's nodes (and those of every
+    variant with its own geometry); none if the key is absent."""
+    name = doc.data.get("occupants")
+    if name is None:
+        return Occupants()
+    if not isinstance(name, str) or not name.strip():
+        raise doc.fail(f"must be the name of an occupants file, got {name!r}", "occupants")
+    path = folder / name
+    if not path.is_file():
+        raise doc.fail(f"file {name!r} not found in {folder}", "occupants")
+    occupants = load_occupants(path, frame.names, units)     # its errors name that file
+    for variant in variants.values():
+        if variant.frame is None:
+            continue
+        for body in occupants:
+            missing = [n for n in body.nodes if not variant.frame.has_node(n)]
+            if missing:
+                raise doc.fail(f"variant {variant.name}: occupant {body.name} node "
+                               f"{missing[0]!r} is not in its node file", "variants",
+                               variant.name, "nodes")
+    return occupants
+
+
 def load_vehicle(folder: str | Path) -> Vehicle:
     """Load ``folder/vehicle.yaml`` (format: docs/vehicle-format.md)."""
     folder = Path(folder)
@@ -225,6 +252,8 @@ def load_vehicle(folder: str | Path) -> Vehicle:
     suspension = spec.get("suspension")
     if suspension and not (folder / suspension).exists():
         raise doc.fail(f"file {suspension!r} not found in {folder}", "suspension")
+    occupants = _occupants(doc, folder, frame, units, variants)
     return Vehicle(str(spec.get("name", folder.name)), folder, frame, tuple(stations), corners,
                    variants, "base", str(spec.get("description", "")), units,
-                   folder / suspension if suspension else None, spec.get("panels", {}) or {})
+                   folder / suspension if suspension else None, spec.get("panels", {}) or {},
+                   occupants)

@@ -55,6 +55,11 @@ class Mount:
     def rigid_marker(self, node: str, x, frame) -> int:
         raise NotImplementedError
 
+    def coupling_marker(self, nodes, weights, x) -> int:
+        """A rigid marker at ``x`` (global axes) following the weighted least-squares rigid
+        motion of exactly ``nodes`` (a distributing coupling; mbd/occupants.py)."""
+        raise NotImplementedError
+
     def _cached(self, key, make):
         if key not in self._cache:
             self._cache[key] = make()
@@ -90,6 +95,10 @@ class RigidMount(Mount):
         R = np.asarray(frame, float)
         return self._cached(_key("r", local, R), lambda: self.mbs.AddMarker(eii.MarkerBodyRigid(
             bodyNumber=self.body, localHT=exu.HT(rotation=R.tolist(), translation=list(local)))))
+
+    def coupling_marker(self, nodes, weights, x):
+        """On a rigid body every coupling is a rigid tie: the rigid marker at ``x``."""
+        return self.rigid_marker(tuple(nodes), x, np.eye(3))
 
 
 class FlexibleMount(Mount):
@@ -133,6 +142,32 @@ class FlexibleMount(Mount):
                 visualization={"show": False, "showMarkerNodes": False}))
         return self._cached(_key("r", *names, x, frame), make)
 
+    def coupling_marker(self, nodes, weights, x):
+        """``MarkerSuperElementRigid`` on exactly ``nodes`` with the (normalised) ``weights``:
+        exudyn's weighted mean motion and weighted least-squares rotation of the nodes, the
+        distributing coupling (mbd/occupants.py); offset from their weighted centre to ``x``."""
+        import exudyn as exu
+        import exudyn.itemInterface as eii
+
+        names = tuple(nodes)
+        w = np.asarray(weights, dtype=float)
+        w = w / w.sum()
+
+        def make():
+            ids = [self.chassis.mesh_node(n) for n in names]
+            xyz = self.chassis.reduction.condensed.xyz[ids]
+            s = np.linalg.svd(xyz - w @ xyz, compute_uv=False)
+            if len(ids) < 3 or s[1] <= 1e-6 * s[0]:
+                raise InputError(f"coupling nodes {', '.join(names)} are collinear: they "
+                                 "cannot carry a moment", field="coupling.nodes")
+            offset = np.asarray(x, float) - self.origin - w @ xyz
+            return self.mbs.AddMarker(eii.MarkerSuperElementRigid(
+                bodyNumber=self.chassis.object_number, meshNodeNumbers=[int(i) for i in ids],
+                weightingFactors=list(w),
+                localHT=exu.HT(rotation=np.eye(3).tolist(), translation=list(offset)),
+                visualization={"show": False, "showMarkerNodes": False}))
+        return self._cached(_key("c", *names, w, x), make)
+
 
 @dataclass
 class MappedConnector:
@@ -156,7 +191,7 @@ def _spring_user_function(stiffness: float, stops):
     k_stop = STOP_FACTOR * stiffness
 
     def force(mbs, t, itemNumber, deltaL, deltaL_t, k, d, f0):
-        f = k * deltaL + d * deltaL_t
+        f = k * deltaL + d * deltaL_t + f0          # f0: a preload (tension +, mbd/occupants.py)
         if deltaL > hi:
             f += k_stop * (deltaL - hi)
         elif deltaL < lo:

@@ -9,6 +9,9 @@ exudyn's ``ComputeODE2Eigenvalues`` linearises the multibody system at its refer
 (gravity off, no preload) with a dense null-space projection of the constraints; its frequencies
 are compared mode by mode, in order, with the twin's. The plain FE (elastic members, consistent
 mass) is the model of record; its distance to the twin says what making the members rigid costs.
+Both carry the same occupants (driver and engine, ``occupants=True`` as ``MBDOptions``): the FE's
+distributing coupling and mount springs (``analyses/occupants_fe.py``) against the multibody
+model's coupling joint and rigid-body spring-dampers (``mbd/occupants.py``).
 """
 
 from __future__ import annotations
@@ -41,9 +44,10 @@ class TwinModes:
 
 
 def fe_twin(vehicle: Vehicle, mesh: MeshOptions = MeshOptions(),
-            rigid_members: bool = True) -> VehicleModel:
-    """The FE vehicle with the multibody model's assumptions (module docstring)."""
-    vm = build_vehicle_model(vehicle, mesh=mesh)
+            rigid_members: bool = True, occupants: bool = True) -> VehicleModel:
+    """The FE vehicle with the multibody model's assumptions (module docstring); ``occupants``
+    as ``MBDOptions.occupants`` of the multibody model it is compared with."""
+    vm = build_vehicle_model(vehicle, mesh=mesh, occupants=occupants)
     if not rigid_members:
         return vm
     layout = suspension_layout(vm)
@@ -113,7 +117,9 @@ def linearised_frequencies(mbs, zero_hz: float = ZERO_HZ, tolerance: float = 1e-
     frequencies 20-50 % off for the example car."""
     import scipy.linalg as sla
 
-    M, K, _, C = mbs.ComputeLinearizedSystem(returnConstraintJacobian=True)
+    out = mbs.ComputeLinearizedSystem(returnConstraintJacobian=True)
+    M, K = out[0], out[1]
+    C = out[3] if len(out) > 3 else np.zeros((0, np.shape(M)[0]))   # no constraints at all
     M, K, C = (np.asarray(a, dtype=float) for a in (M, K, C))
     K = 0.5 * (K + K.T)
     if C.size:

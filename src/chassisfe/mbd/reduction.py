@@ -15,7 +15,10 @@ static responses to the three unit-moment load patterns of each such marker are 
 the virtual work of a moment through the least-squares rotation of the marker's nodes
 (r_i from their weighted centre). The enlarged space is made free-free, mean-axis and
 M-orthonormal again by the reduced eigenproblem, as ``modes.craig_bampton_modes`` does.
-Three columns per rotational pickup instead of three per neighbour node.
+Three columns per rotational pickup instead of three per neighbour node. A distributing
+coupling (the driver, mbd/occupants.py) gets the same treatment: the static responses to the
+six load patterns G^T e_k of a unit force and moment at its nodes' weighted centre
+(``occupants_fe.distributing_coupling``), six columns instead of three per coupling node.
 """
 
 from __future__ import annotations
@@ -46,16 +49,32 @@ def moment_patterns(reduction: ChassisReduction, node: str, rings: int = 1) -> n
     return F
 
 
+def coupling_patterns(reduction: ChassisReduction, nodes, weights) -> np.ndarray:
+    """(3n, 6) nodal force patterns of a unit force along x, y, z and a unit moment about
+    them at the weighted centre of ``nodes``, through a distributing coupling (G^T)."""
+    from ..analyses.occupants_fe import distributing_coupling
+
+    cm = reduction.condensed
+    ids = np.array([reduction.mesh_node(n) for n in nodes])
+    w = np.asarray(weights, dtype=float) / np.sum(weights)
+    G = distributing_coupling(cm.xyz[ids], w, w @ cm.xyz[ids])
+    F = np.zeros((cm.n_dof, 6))
+    F[(3 * ids[:, None] + np.arange(3)).ravel()] = G.T
+    return F
+
+
 def vehicle_reduction(chassis: FEModel, pickups, rotational=(), n_modes: int = 20,
-                      rings: int = 1) -> ChassisReduction:
+                      rings: int = 1, couplings=()) -> ChassisReduction:
     """Craig-Bampton basis on the ``pickups`` (each a single node) with ``n_modes``
-    fixed-interface modes, inertia-relief modes, and moment modes at the ``rotational``
-    pickups (see the module docstring)."""
+    fixed-interface modes, inertia-relief modes, moment modes at the ``rotational``
+    pickups and coupling modes for each ``(nodes, weights)`` of ``couplings`` (see the module
+    docstring)."""
     red = reduce_chassis(chassis, [[p] for p in pickups], n_modes)
-    if not len(rotational):
+    if not len(rotational) and not len(couplings):
         return red
     cm = red.condensed
-    F = np.hstack([moment_patterns(red, p, rings) for p in rotational])
+    F = np.hstack([moment_patterns(red, p, rings) for p in rotational]
+                  + [coupling_patterns(red, n, w) for n, w in couplings])
     b = (3 * red.basis.interface_nodes[:, None] + np.arange(3)).ravel()
     inner = np.setdiff1d(np.arange(cm.n_dof), b)
     K, M = cm.K, cm.M

@@ -8,6 +8,13 @@
 - **suspension**: the FE vehicle's parts cut into rigid bodies (``mbd/bodies.py``), each
   connector mapped once per type (``mbd/connectors.py``); springs with their stops; the tyre as
   the thesis's connector along the kingpin axis (3.4.6) to a ground node.
+- **occupants** (driver, engine: thesis 7.2.2, ``mbd/occupants.py``): rigid bodies with their
+  mass and inertia, the driver on a distributing coupling (a six-axis generic joint to a rigid
+  marker over the coupling nodes), the engine on six-component spring-dampers at its mounts;
+  ``MBDOptions.occupants=False`` leaves them out. The chassis basis gets the static responses to
+  the coupling's six load patterns (``reduction.coupling_patterns``: as exact as making its nine
+  nodes interface nodes, for 6 columns instead of 27); the mount nodes carry springs only and
+  are not interface nodes (:func:`interface_nodes`).
 - **ground nodes**: tiny bodies whose six DOFs carry the boundary conditions of Tables 5.1 and
   6.1-6.3 as coordinate constraints, switched on and off per step
   (:meth:`VehicleMBD.set_ground`); U3 takes the bump profile.
@@ -26,12 +33,15 @@ from ..analyses.chassis import build_chassis
 from ..analyses.vehicle_fe import VehicleModel, build_vehicle_model
 from ..errors import InputError
 from ..fe.mesh import MeshOptions
+from ..model.occupants import Occupants
 from ..model.vehicle import Vehicle
 from .bodies import (CHASSIS, GROUND_NODE_INERTIA, GROUND_NODE_MASS, Layout,
                      suspension_layout)
 from .connectors import (FlexibleMount, MappedConnector, RigidMount, add_connector,
                          add_elastic_root)
 from .flexible import GRAVITY_SAE, ChassisReduction, add_flexible_chassis
+from .occupants import (OccupantBody, add_occupants, checked_occupants, coupling_load_patterns,
+                        occupant_interface_nodes, occupant_spring_preload)
 from .reduction import vehicle_reduction
 
 DOF_NAMES = ("U1", "U2", "U3", "UR1", "UR2", "UR3")
@@ -40,6 +50,7 @@ TABLE_5_1 = ("U1", "U2", "U3")                  # modal analysis on the suspensi
 TABLE_6_1 = ("U1", "U2", "U3", "UR3")           # gravity step
 TABLE_6_2 = ("U3", "UR3")                       # velocity step (U3 = 0)
 TABLE_6_3 = ("U3", "UR3")                       # bump step (U3 prescribed)
+OCCUPANT_INTERFACES = ("patterns", "nodes", "none")
 
 
 @dataclass(frozen=True)
@@ -50,7 +61,14 @@ class MBDOptions:
     ``mesh``: the chassis mesh (as for the FE); ``gravity`` m/s^2 (SAE, z down);
     ``all_pickups``: every pickup an interface node, also those carrying only a spring;
     ``suspension_mass_scale`` scales the suspension bodies' mass and inertia (1: as the FE;
-    ~0 for a check against the closed form, which assumes massless unsprung parts)."""
+    ~0 for a check against the closed form, which assumes massless unsprung parts);
+    ``occupants``: the vehicle's driver and engine as bodies (False: the bare chassis of the
+    thesis's model); ``occupant_interface``: how the chassis basis carries the driver's
+    distributing coupling, ``"patterns"`` (the static responses to its six load patterns,
+    six columns), ``"nodes"`` (its nodes as interface nodes, three columns each) or ``"none"``
+    (docs/tyres-and-masses.md has the measured effect); ``occupant_preload``: preload each
+    suspension spring by the force the occupants' weight puts into it, so the laden car keeps
+    the bare car's ride height (``mbd/occupants.py``; zero without gravity)."""
 
     n_modes: int = 20
     rigid_chassis: bool = False
@@ -60,6 +78,9 @@ class MBDOptions:
     marker_rings: int = 1
     all_pickups: bool = False
     suspension_mass_scale: float = 1.0
+    occupants: bool = True
+    occupant_interface: str = "patterns"
+    occupant_preload: bool = True
 
 
 @dataclass
@@ -97,15 +118,25 @@ class VehicleMBD:
     steer_hold: object = None            # rack travel held (STEER NODE U1 = 0)
     corners: tuple[str, ...] = ()
     user: dict = field(default_factory=dict)  # mutable state read by the user functions
+    occupants: dict[str, OccupantBody] = field(default_factory=dict)   # driver, engine
+    spring_preload: dict[str, float] = field(default_factory=dict)     # corner -> tension, N
+
+    @property
+    def occupant_mass(self) -> float:
+        return float(sum(o.mass for o in self.occupants.values()))
 
     @property
     def total_mass(self) -> float:
-        return self.chassis_mass + sum(b.mass for b in self.layout.bodies.values())
+        """Chassis + suspension bodies + occupants (kg)."""
+        return (self.chassis_mass + sum(b.mass for b in self.layout.bodies.values())
+                + self.occupant_mass)
 
     def centre_of_mass(self) -> np.ndarray:
-        """Reference centre of mass of the whole vehicle (chassis + suspension bodies)."""
-        m = [self.chassis_mass] + [b.mass for b in self.layout.bodies.values()]
-        x = [self.origin] + [b.com for b in self.layout.bodies.values()]
+        """Reference centre of mass of the whole vehicle (chassis + suspension bodies +
+        occupants)."""
+        parts = list(self.layout.bodies.values()) + list(self.occupants.values())
+        m = [self.chassis_mass] + [b.mass for b in parts]
+        x = [self.origin] + [b.com for b in parts]
         return np.average(np.array(x), axis=0, weights=np.array(m))
 
     def set_ground(self, pinned, corners=None) -> None:
@@ -153,6 +184,20 @@ def constrained_pickups(layout: Layout) -> tuple[str, ...]:
     return tuple(dict.fromkeys(out))
 
 
+def interface_nodes(layout: Layout, occupants: Occupants, options: MBDOptions) -> tuple[str, ...]:
+    """The Craig-Bampton interface nodes: the constrained pickups (every pickup with
+    ``all_pickups``, and then also the engine's mount nodes) and, with ``occupant_interface``
+    ``"nodes"``, the driver's coupling nodes."""
+    choice = options.occupant_interface
+    if choice not in OCCUPANT_INTERFACES:
+        raise InputError(f"occupant_interface must be one of {', '.join(OCCUPANT_INTERFACES)}, "
+                         f"got {choice!r}", field="occupant_interface")
+    pickups = layout.chassis_nodes if options.all_pickups else constrained_pickups(layout)
+    extra = occupant_interface_nodes(occupants, coupling=choice == "nodes",
+                                     mounts=options.all_pickups)
+    return tuple(dict.fromkeys(tuple(pickups) + extra))
+
+
 def rotational_pickups(layout: Layout) -> tuple[str, ...]:
     """Chassis nodes whose connector constrains rotations (a rigid marker there)."""
     out = []
@@ -173,7 +218,7 @@ def build_vehicle_mbd(vehicle: Vehicle, options: MBDOptions = MBDOptions(),
     import exudyn.itemInterface as eii
     from exudyn.rigidBodyUtilities import RigidBodyInertia
 
-    fe = fe or build_vehicle_model(vehicle, mesh=options.mesh)
+    fe = fe or build_vehicle_model(vehicle, mesh=options.mesh, occupants=options.occupants)
     layout = suspension_layout(fe)
     if options.suspension_mass_scale != 1.0:
         k = float(options.suspension_mass_scale)
@@ -186,6 +231,7 @@ def build_vehicle_mbd(vehicle: Vehicle, options: MBDOptions = MBDOptions(),
     mbs = SC.AddSystem()
     gravity = list(map(float, options.gravity))
     chassis_fe = build_chassis(vehicle, options.mesh).model
+    occupants = checked_occupants(vehicle, options.occupants, chassis_fe.index)
     reduction, flexible = None, None
     if options.rigid_chassis:
         from .condensed import condense_rotations
@@ -204,10 +250,12 @@ def build_vehicle_mbd(vehicle: Vehicle, options: MBDOptions = MBDOptions(),
         body, node = d["bodyNumber"], d["nodeNumber"]
         chassis_mount = RigidMount(mbs, CHASSIS, body, origin, node)
     else:
-        pickups = layout.chassis_nodes if options.all_pickups else constrained_pickups(layout)
+        pickups = interface_nodes(layout, occupants, options)
         try:
             reduction = vehicle_reduction(chassis_fe, pickups, rotational_pickups(layout),
-                                          options.n_modes, options.marker_rings)
+                                          options.n_modes, options.marker_rings,
+                                          coupling_load_patterns(occupants,
+                                                                 options.occupant_interface))
         except (ValueError, KeyError) as exc:   # rotary inertia, collinear pickups, ...
             if isinstance(exc, InputError):
                 raise
@@ -231,11 +279,15 @@ def build_vehicle_mbd(vehicle: Vehicle, options: MBDOptions = MBDOptions(),
         bodies[name] = (d["bodyNumber"], d["nodeNumber"])
         mounts[name] = RigidMount(mbs, name, d["bodyNumber"], b.com, d["nodeNumber"])
 
+    positions = {n: chassis_fe.xyz[chassis_fe.node(n)] for o in occupants for n in o.nodes}
+    placed = add_occupants(mbs, occupants, chassis_mount, positions, gravity)
+
     ground_node = mbs.AddNode(eii.NodePointGround())
     ground_coord = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground_node, coordinate=0))
     vm = VehicleMBD(SC, mbs, options, fe, layout, reduction, flexible, body, node, origin, mass,
-                    bodies, mounts, {}, {}, corners=tuple(c.name for c in fe.suspension.corners))
-    vm.user.update({"bump": None, "drive": None})
+                    bodies, mounts, {}, {}, corners=tuple(c.name for c in fe.suspension.corners),
+                    occupants=placed)
+    vm.user.update({"bump": None, "drive": None, "release": None})
     for g in layout.ground_nodes:
         vm.ground[g.removeprefix("GROUND-")] = _ground_node(vm, g, ground_coord)
         mounts[g] = RigidMount(mbs, g, vm.ground[g.removeprefix("GROUND-")].body,
@@ -258,6 +310,11 @@ def build_vehicle_mbd(vehicle: Vehicle, options: MBDOptions = MBDOptions(),
                                layout.xyz[c.node_a], layout.xyz[c.node_b])
         vm.connectors[c.name] = mc
 
+    if options.occupant_preload and len(occupants):
+        vm.spring_preload = occupant_spring_preload(vehicle, options.mesh, occupants, gravity,
+                                                    fe.suspension)
+        for corner, tension in vm.spring_preload.items():
+            mbs.SetObjectParameter(vm.spring(corner).spring, "force", tension)
     _add_drive(vm, ground_coord)
     _add_steer_hold(vm)
     mbs.Assemble()
@@ -301,6 +358,16 @@ def _ground_node(vm: VehicleMBD, name: str, ground_coord: int) -> GroundNode:
         items.append(mbs.AddObject(eii.ObjectConnectorCoordinate(
             markerNumbers=[ground_coord, mk], offset=0.0,
             **kwargs)))
+    user = vm.user
+
+    def release(mbs, t, load, corner=corner):
+        f = user.get("release")
+        return [0.0, 0.0, 0.0] if f is None else list(f(corner, t))
+    # the settle's in-plane reactions, let go gradually when U1/U2 are released (settle.py);
+    # while the ground node is pinned its pins simply carry this load
+    marker = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=d["nodeNumber"]))
+    mbs.AddLoad(eii.LoadForceVector(markerNumber=marker, loadVector=[0.0, 0.0, 0.0],
+                                    loadVectorUserFunction=release))
     return GroundNode(name, corner, d["bodyNumber"], d["nodeNumber"], xyz, tuple(items))
 
 

@@ -1,4 +1,4 @@
-"""A vehicle: its frame, twist stations, corners, variants (pure data)."""
+"""A vehicle: its frame, twist stations, corners, variants, occupants (pure data)."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import numpy as np
 
 from ..errors import InputError
 from .frame import Frame
+from .occupants import Occupants
 
 
 @dataclass(frozen=True)
@@ -62,6 +63,13 @@ class Vehicle:
     units: str = "m"
     suspension_file: Path | None = None
     panels: Mapping[str, Any] = field(default_factory=dict)
+    occupants: Occupants = field(default_factory=Occupants)
+    """The driver and the engine (thesis 7.2.2), empty if ``vehicle.yaml`` names none."""
+
+    def without_occupants(self) -> "Vehicle":
+        """The same vehicle with no driver and no engine: the bare chassis on its suspension,
+        as the thesis modelled it (6.1)."""
+        return replace(self, occupants=Occupants())
 
     def with_variant(self, name: str | None) -> "Vehicle":
         """The vehicle as the named variant (``base`` or None: unchanged)."""
