@@ -114,9 +114,9 @@ def test_unreachable_radius_is_one_line_error(vehicle):
     res = CliRunner().invoke(app, ["turn", str(EXAMPLE), "--radius", "1", "--out",
                                    "/tmp/never"])
     assert res.exit_code == 2
-    res = CliRunner().invoke(app, ["turn", str(EXAMPLE), "--tyre", "rolling", "--radius",
-                                   "15"])
-    assert res.exit_code == 2 and "not implemented" in res.output
+    res = CliRunner().invoke(app, ["turn", str(EXAMPLE), "--tyre", "rolling", "--mu", "0",
+                                   "--radius", "15"])
+    assert res.exit_code == 2 and "--mu must be > 0" in res.output
 
 
 def test_command_line_writes_outputs(tmp_path):

@@ -108,3 +108,35 @@ def test_cli_rejects_an_unknown_tyre():
     r = CliRunner().invoke(app, ["turn", str(EXAMPLE), "--tyre", "bogus", "--radius", "15"])
     assert r.exit_code == 2
     assert "connector, rolling, slip" in r.output
+
+
+# --- the slip tyre (7.2.1): a force-driven turn -------------------------------------------
+SLIP = replace(ROLLING, tyre="slip", angle=math.radians(30), ramp_time=2.0, hold_time=0.5)
+
+
+@pytest.fixture(scope="module")
+def slip(vehicle):
+    return run(vehicle, SLIP)
+
+
+def test_slip_tyre_turn_holds_speed_and_newtons_law(slip):
+    assert slip.completed, slip.events
+    m = slip.chassis_motion()
+    assert m["speed_m_per_s"] == pytest.approx(8.0, rel=0.01)   # the speed controller
+    # the path follows from the tyre forces: a measured radius near the geometric l / delta
+    # (tyre slip angles move it) and the tyres' forces across the car = M v^2 / R_measured
+    assert 0.8 * 15.0 < m["radius_m"] < 1.2 * 15.0
+    ds = slip.dataset
+    steady = slip.steady_window()
+    d = ds["steer"].values[steady]
+    lateral = ds["tyre_fx"].values[steady] * np.sin(d) + ds["tyre_fy"].values[steady] * np.cos(d)
+    assert lateral.sum(axis=1).mean() == pytest.approx(
+        ds.attrs["vehicle_mass_kg"] * m["lateral_acceleration_m_per_s2"], rel=0.03)
+    alpha = ds["slip_angle"].values[steady].mean(axis=0)
+    assert np.all(alpha < 0)               # SAE: a right turn's side force needs alpha < 0
+    assert slip.summary()["roll_deg"]["change"] < -0.1
+    # the rear wheels drive: positive slip ratio; the free front wheels roll
+    corners = list(ds["corner"].values)
+    kappa = ds["slip_ratio"].values[steady].mean(axis=0)
+    assert kappa[corners.index("LR")] > 0 and kappa[corners.index("RR")] > 0
+    assert abs(kappa[corners.index("LF")]) < 0.01

@@ -37,6 +37,9 @@ G = 9.80665
 #: dependence is in df_z = (F_z - F_z0') / F_z0'), so slip stiffness and friction per unit load
 #: keep the book's shape at the example's 540-680 N wheel loads.
 FSAE_NOMINAL_LOAD = 600.0
+#: Slip regularisation speed (m/s, ``slip_quantities``' v_low): 0.5 did not converge from rest
+#: at 10 ms steps; at 11 m/s, 1.0 changes the slips by 0.4 %.
+SLIP_V_LOW = 1.0
 
 
 def steer_table(vehicle: Vehicle, rack: float, points: int = 11) -> SteerTable:
@@ -165,7 +168,10 @@ def run(vehicle: Vehicle, options: _turn.TurnOptions, progress=None) -> WheelTur
         r = run_rolling_turn(vm, m, nodes=nodes, progress=progress)
     elif options.tyre == "slip":
         tyre = PACEJKA_205_60R15.scaled(LFZO=FSAE_NOMINAL_LOAD / PACEJKA_205_60R15.fz0)
-        m = SlipTurn(**common, wheels=WheelOptions(mu=0.0), tyre=tyre)
+        # 10 ms at most in the speed ramp: below ~2 m/s the regularised slips (v_low) make
+        # the tyre a stiff damper the 20 ms step cannot take
+        common["ramp_step"] = min(common["ramp_step"], 0.01)
+        m = SlipTurn(**common, wheels=WheelOptions(mu=0.0), tyre=tyre, v_low=SLIP_V_LOW)
         r = run_slip_turn(vm, m, nodes=nodes, progress=progress)
     else:
         raise ValueError(f"unknown tyre {options.tyre!r}")
@@ -189,10 +195,7 @@ def dataset(vm, r: WheelTurnRun, bulkheads=()) -> xr.Dataset:
     m = r.manoeuvre
     ds = _turn.dataset(vm, r, bulkheads)
     rec = r.recorder
-    forces = None
-    if r.tyre == "slip" and len(rec.times()):
-        forces = _slip_forces(vm, r)
-    ch = contact_history(rec, r.wheels, forces)
+    ch = contact_history(rec, r.wheels) if r.tyre == "rolling" else _slip_history(r)
     order = [list(ch.corners).index(c) for c in ds["corner"].values]
     dims = ("time", "corner")
     ds["ground_path"] = (("time", "corner", "axis"), ch.point[:, order])
@@ -215,23 +218,28 @@ def dataset(vm, r: WheelTurnRun, bulkheads=()) -> xr.Dataset:
     return ds
 
 
-def _slip_forces(vm, r: WheelTurnRun) -> np.ndarray:
-    """The Magic Formula's global force on each tyre over the record, re-evaluated from the
-    recorded wheel states (the loads are not sensors)."""
-    from ..mbd.tyre_force import DOWN
-    from ..model.tyre import contact_axes, magic_formula, rolling_speed, slip_quantities
+def _slip_history(r: WheelTurnRun):
+    """The slip tyres' contact over the record, re-evaluated from the recorded wheel states
+    with the same function the loads use (loads are not sensors)."""
+    from types import SimpleNamespace
+
+    from ..mbd.tyre_force import contact_forces
+    from ..model.tyre import rolling_speed
 
     rec, m = r.recorder, r.manoeuvre
-    n = len(rec.times())
-    out = np.zeros((n, len(r.wheels), 3))
-    for j, (c, w) in enumerate(r.wheels.items()):
+    n, corners = len(rec.times()), tuple(r.wheels)
+    keys = ("fx", "fy", "fz", "kappa", "alpha", "omega", "speed")
+    out = {k: np.zeros((n, len(corners))) for k in keys}
+    heading, point = np.zeros((n, len(corners), 3)), np.zeros((n, len(corners), 3))
+    for j, c in enumerate(corners):
+        w = r.wheels[c]
         R = rec.array("wheel_rot", (c,)).reshape(n, 3, 3)
-        axis = R[:, :, 2]
-        v = rec.array("wheel_v_centre", (c,))
-        om = rec.array("wheel_omega", (c,))
-        fz = np.maximum(rec.array("contact_force", (c,))[:, 2], 0.0)
-        x, y, gamma = contact_axes(axis, DOWN)
-        s = slip_quantities(v, rolling_speed(om, axis), w.radius, x, y, gamma, m.v_low)
-        f = magic_formula(m.tyre, fz, s.kappa, s.alpha, s.gamma)
-        out[:, j] = np.where(fz[:, None] > 0, f.fx[:, None] * x + f.fy[:, None] * y, 0.0)
-    return out
+        v, om = rec.array("wheel_v_centre", (c,)), rec.array("wheel_omega", (c,))
+        cs = contact_forces(m.tyre, w, rec.array("wheel_x", (c,)), v, R, om, m.v_low)
+        on = rec.times() > m.gravity_time + 1e-9          # the slip tyres act after the switch
+        for k in ("fx", "fy", "fz", "kappa", "alpha"):
+            out[k][:, j] = np.where(on, getattr(cs, k), 0.0)
+        out["omega"][:, j] = rolling_speed(om, R[:, :, 2])
+        out["speed"][:, j] = np.abs(np.einsum("ni,ni->n", v, cs.heading))
+        heading[:, j], point[:, j] = cs.heading, cs.point
+    return SimpleNamespace(corners=corners, heading=heading, point=point, **out)

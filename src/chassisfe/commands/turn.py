@@ -44,6 +44,8 @@ def register(app: typer.Typer) -> None:
         modes: int = typer.Option(20, help="fixed-interface chassis modes"),
         order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
         elements: int = typer.Option(4, help="chassis elements per member"),
+        no_occupants: bool = typer.Option(False, "--no-occupants",
+                                          help="leave the driver and engine out"),
     ):
         """Gravity, speed, steering input (Eq. 6.4) and a constant-radius turn with the front
         ground nodes on the paths of Eqs. 6.5-6.9. Writes history.nc, turn_*.png and
@@ -54,9 +56,6 @@ def register(app: typer.Typer) -> None:
             if tyre not in TYRES:
                 raise InputError(f"--tyre {tyre} is not one of {', '.join(TYRES)}",
                                  field="tyre")
-            if tyre == "slip":
-                raise InputError("--tyre slip: the Magic Formula turn does not converge yet "
-                                 "(issue 7)", field="tyre")
             if steer_time is None:
                 steer_time = 0.5 if tyre == "connector" else 1.0
             if not mu > 0:
@@ -74,6 +73,8 @@ def register(app: typer.Typer) -> None:
                 radius = speed ** 2 / accel
             with step("reading the vehicle"):
                 vehicle = load_vehicle(example).with_variant(variant)
+                if no_occupants:
+                    vehicle = vehicle.without_occupants()
             options = analysis.TurnOptions(
                 speed=speed, radius=radius, direction=direction, angle=math.radians(angle),
                 ramp_time=ramp, hold_time=hold, steer_time=steer_time, turn_step=turn_step,
@@ -89,6 +90,7 @@ def register(app: typer.Typer) -> None:
                 analysis.plot_turn(result.dataset, stage, f"{vehicle.name} ({vehicle.variant})")
                 summary = result.summary()
                 summary["command"] = command_line()
+                summary["occupants"] = list(vehicle.occupants.names)
                 write_json(stage / "summary.json", summary)
         s = summary
         lat = s.get("steady_lateral_acceleration_front_m_per_s2",

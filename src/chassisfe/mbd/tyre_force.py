@@ -1,8 +1,9 @@
 """The slip tyre (thesis 7.2.1) on the multibody wheels, and the rear-wheel speed controller.
 
-Each wheel (``mbd/wheels.py``) keeps its rolling disc for the vertical load only (no friction:
-the disc's penetration on the tyre's radial rate gives F_z); the horizontal forces are the Pacejka
-Magic Formula's (``model/tyre.py``: Pacejka, *Tire and Vehicle Dynamics*, 3rd ed., Sec. 4.3.2,
+Each wheel (``mbd/wheels.py``) carries the whole tyre as one load: the vertical load from the
+disc's penetration into the ground on the tyre's radial rate (as the rolling disc; computed here
+because exudyn's disc output is not current inside a load function) and the horizontal forces of
+the Pacejka Magic Formula (``model/tyre.py``: Pacejka, *Tire and Vehicle Dynamics*, 3rd ed., Sec. 4.3.2,
 combined slip) from the wheel's state: contact axes from the spin axis and the road normal,
 slip ratio and slip angle from the wheel-centre velocity and the spin (``slip_quantities``,
 regularised below ``v_low``), inclination from the axis. They act at the contact point: an
@@ -51,36 +52,68 @@ def _state(mbs, node):
             np.asarray(mbs.GetNodeOutput(node, out.AngularVelocity)))
 
 
+@dataclass
+class ContactState:
+    """One tyre's contact, arrays over samples: ``force``/``moment`` on the wheel centre
+    (global), the load ``fz``, the Magic Formula's ``fx``, ``fy`` (SAE contact axes), the slips
+    and the contact ``point``."""
+
+    force: np.ndarray
+    moment: np.ndarray
+    fz: np.ndarray
+    fx: np.ndarray
+    fy: np.ndarray
+    kappa: np.ndarray
+    alpha: np.ndarray
+    point: np.ndarray
+    heading: np.ndarray
+
+
+def contact_forces(tyre: MagicFormulaTyre, wheel: Wheel, c, v, R, om,
+                   v_low: float = 0.5) -> ContactState:
+    """The slip tyre's forces from wheel-centre positions ``c``, velocities ``v``, rotation
+    matrices ``R`` (local z the spin axis) and angular velocities ``om`` (arrays (..., 3)).
+
+    Vertical: the lowest point of the disc of radius r in the wheel plane, p = c + r d, pushed
+    into the flat ground by pen = p_z - z_ground, F_z = max(k pen + c_d pen', 0) with the tyre's
+    radial rate and damping (pen' the vertical velocity of p). Horizontal: ``magic_formula`` at
+    F_z with ``slip_quantities`` of the wheel centre."""
+    c, v, om = (np.atleast_2d(np.asarray(a, float)) for a in (c, v, om))
+    R = np.asarray(R, float).reshape(-1, 3, 3)
+    axis = R[:, :, 2]
+    x, y, gamma = contact_axes(axis, DOWN)
+    down = DOWN[None] - np.einsum("ni,i->n", axis, DOWN)[:, None] * axis
+    arm = wheel.radius * down / np.linalg.norm(down, axis=1, keepdims=True)
+    p = c + arm
+    pen = p[:, 2] - wheel.ground_z
+    rate = (v + np.cross(om, arm))[:, 2]
+    fz = np.where(pen > 0, np.maximum(wheel.stiffness * pen + wheel.damping * rate, 0.0), 0.0)
+    s = slip_quantities(v, rolling_speed(om, axis), wheel.radius, x, y, gamma, v_low)
+    f = magic_formula(tyre, fz, s.kappa, s.alpha, s.gamma)
+    fx, fy = np.where(fz > 0, f.fx, 0.0), np.where(fz > 0, f.fy, 0.0)
+    F = fx[:, None] * x + fy[:, None] * y - fz[:, None] * DOWN[None]
+    M = np.cross(arm, F) + np.where(fz > 0, f.mz, 0.0)[:, None] * DOWN[None]
+    return ContactState(F, M, fz, fx, fy, s.kappa, s.alpha, p, x)
+
+
 class SlipTyre:
-    """Magic Formula forces on one wheel, evaluated once per state (force and torque loads
-    share it)."""
+    """The slip tyre's load on one wheel, evaluated once per state (the force and the torque
+    load share it); zero until ``active``."""
 
     def __init__(self, tyre: MagicFormulaTyre, wheel: Wheel, v_low: float = 0.5):
         self.tyre, self.wheel, self.v_low = tyre, wheel, v_low
-        self._key, self._value = None, None
+        self.active = False
+        self._key, self._value = None, (np.zeros(3), np.zeros(3))
 
     def forces(self, mbs) -> tuple[np.ndarray, np.ndarray]:
-        import exudyn as exu
-
-        w = self.wheel
-        c, v, R, om = _state(mbs, w.node)
-        fz = max(float(mbs.GetObjectOutput(w.contact, exu.OutputVariableType.ForceLocal)[2]),
-                 0.0)
-        key = (c.tobytes(), v.tobytes(), R.tobytes(), om.tobytes(), fz)
-        if key == self._key:
-            return self._value
-        axis = R[:, 2]
-        x, y, gamma = contact_axes(axis, DOWN)
-        down = DOWN - (DOWN @ axis) * axis
-        arm = w.radius * down / np.linalg.norm(down)
-        F, M = np.zeros(3), np.zeros(3)
-        if fz > 0:
-            s = slip_quantities(v, rolling_speed(om, axis), w.radius, x, y, gamma, self.v_low)
-            f = magic_formula(self.tyre, fz, s.kappa, s.alpha, s.gamma)
-            F = float(f.fx) * x + float(f.fy) * y
-            M = np.cross(arm, F) + float(f.mz) * DOWN
-        self._key, self._value = key, (F, M)
-        return F, M
+        if not self.active:
+            return np.zeros(3), np.zeros(3)
+        state = _state(mbs, self.wheel.node)
+        key = b"".join(a.tobytes() for a in state)
+        if key != self._key:
+            cs = contact_forces(self.tyre, self.wheel, *state, v_low=self.v_low)
+            self._key, self._value = key, (cs.force[0], cs.moment[0])
+        return self._value
 
 
 def add_slip_tyres(vm: VehicleMBD, wheels: dict[str, Wheel], tyre: MagicFormulaTyre,

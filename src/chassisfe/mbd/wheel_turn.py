@@ -223,7 +223,7 @@ def run_slip_turn(vm: VehicleMBD, m: SlipTurn, nodes=(),
     if m.tyre is None:
         raise ValueError("SlipTurn needs a tyre parameter set")
     wheels, rec = _prepare(vm, m, nodes)
-    add_slip_tyres(vm, wheels, m.tyre, m.v_low)
+    tyres = add_slip_tyres(vm, wheels, m.tyre, m.v_low)
     rear = tuple(c.name for c in vm.fe.suspension.corners if c.axle == "rear")
     mass = vm.total_mass
     r = float(np.mean([wheels[c].radius for c in rear]))
@@ -231,7 +231,9 @@ def run_slip_turn(vm: VehicleMBD, m: SlipTurn, nodes=(),
     add_rear_drive(vm, wheels, drive, rear)
 
     def switch():
-        switch_to_wheels(vm, wheels, driven=())
+        switch_to_wheels(vm, wheels, driven=(), discs=False)
+        for st in tyres.values():
+            st.active = True
         drive.active = True
     run = _settle_and_run(vm, m, wheels, rec, switch, "slip", progress)
     run.drive = drive

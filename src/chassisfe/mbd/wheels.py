@@ -64,6 +64,9 @@ class Wheel:
     drive: int
     marker: int                 # MarkerBodyRigid at the wheel centre
     upright: int                # upright body (object number)
+    ground_z: float = 0.0       # ground plane (SAE z, m)
+    stiffness: float = 0.0      # tyre radial rate (N/m) and damping (N s/m)
+    damping: float = 0.0
     extra: dict = field(default_factory=dict)
 
 
@@ -148,20 +151,23 @@ def add_wheels(vm: VehicleMBD, options: WheelOptions = WheelOptions()) -> dict[s
             dryFrictionProportionalZone=options.slip_zone, useLinearProportionalZone=True,
             activeConnector=False))
         wheels[c] = Wheel(c, body, node, r, axis, centre, m_w, i_spin, contact, lock, drive,
-                          marker, up_obj)
+                          marker, up_obj, z_ground, float(axle.tyre.stiffness),
+                          float(axle.tyre.damping))
     return wheels
 
 
-def switch_to_wheels(vm: VehicleMBD, wheels: dict[str, Wheel], driven=()) -> None:
+def switch_to_wheels(vm: VehicleMBD, wheels: dict[str, Wheel], driven=(),
+                     discs: bool = True) -> None:
     """Connector tyres off, ground nodes pinned in all six DOFs (they carry nothing now), the
-    contacts on, spin locks off; the wheels in ``driven`` follow their spin-rate drive."""
+    rolling discs on (``discs``; off for the slip tyre, which carries its own contact), spin
+    locks off; the wheels in ``driven`` follow their spin-rate drive."""
     mbs = vm.mbs
     for c, w in wheels.items():
         mc = vm.tyre(c)
         for item in (mc.constraint, mc.spring):
             if item is not None:
                 mbs.SetObjectParameter(item, "activeConnector", False)
-        mbs.SetObjectParameter(w.contact, "activeConnector", True)
+        mbs.SetObjectParameter(w.contact, "activeConnector", bool(discs))
         mbs.SetObjectParameter(w.lock, "activeConnector", False)
         mbs.SetObjectParameter(w.drive, "activeConnector", c in driven)
     vm.set_ground(DOF_NAMES)

@@ -1,0 +1,90 @@
+"""Speed of the constant-radius turn (thesis 6.2) with each tyre model on the example vehicle
+(flexible chassis, 20 fixed-interface modes, exudyn's fast module, occupants on): wall time
+and real-time factor (simulated / wall) of the settle + dynamic part, and the steps and Newton
+work per phase. The peer in the same run is the connector-tyre turn, which has the same chassis
+and suspension but no spinning wheels: the ratio says what the wheels and tyres cost.
+
+The manoeuvre: settle, speed ramp to 11.176 m/s over ``--ramp`` s, ``--hold`` s at speed, then
+a right turn of R = 30 m (4.16 m/s^2) for ``--angle`` deg. The rolling tyre runs with mu = 4.5
+(the thesis's value, so nothing slides) and the rigid kinematics.
+
+    python benchmarks/turn_speed.py                 # ramp 5 s, hold 4.5 s, 90 deg
+    python benchmarks/turn_speed.py --quick         # ramp 3 s, hold 0.5 s, 20 deg
+    python benchmarks/turn_speed.py --json out.json
+
+Each case runs in its own interpreter (exudyn's module is chosen at its first import).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
+
+
+def child(spec: dict) -> dict:
+    from chassisfe.analyses.turn import TurnOptions, run
+    from chassisfe.io.vehicle_folder import load_vehicle
+
+    opts = TurnOptions(speed=11.176, radius=30.0, angle=math.radians(spec["angle"]),
+                       ramp_time=spec["ramp"], hold_time=spec["hold"], tyre=spec["tyre"],
+                       mu=4.5, kinematics="rigid",
+                       steer_time=0.5 if spec["tyre"] == "connector" else 1.0)
+    result = run(load_vehicle(EXAMPLE), opts)
+    s = result.summary()
+    wall = s["wall_s"]
+    manoeuvre = wall["settle_s"] + wall["dynamic_s"]
+    lat = s.get("steady_lateral_acceleration_m_per_s2",
+                s.get("steady_lateral_acceleration_front_m_per_s2"))
+    return {"tyre": spec["tyre"], "steps": s["steps"], "simulated_s": s["simulated_s"],
+            "build_s": wall["build_s"], "settle_s": wall["settle_s"],
+            "dynamic_s": wall["dynamic_s"], "rtf_dynamic": s["simulated_s"] / wall["dynamic_s"],
+            "rtf_manoeuvre": s["simulated_s"] / manoeuvre, "completed": s["completed"],
+            "lateral_acceleration": lat, "phases": s["phases"],
+            "events": sorted({e["kind"] for e in s["events"]})}
+
+
+def _run(spec: dict) -> dict:
+    out = subprocess.run([sys.executable, __file__, "--child", json.dumps(spec)],
+                         capture_output=True, text=True, env=dict(os.environ))
+    if out.returncode != 0:
+        raise RuntimeError(out.stderr[-2000:])
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def main(argv: list[str]) -> None:
+    if "--child" in argv:
+        print(json.dumps(child(json.loads(argv[argv.index("--child") + 1]))))
+        return
+    quick = "--quick" in argv
+    base = dict(ramp=3.0, hold=0.5, angle=20.0) if quick else dict(ramp=5.0, hold=4.5,
+                                                                   angle=90.0)
+    rows = []
+    for tyre in ("connector", "rolling", "slip"):
+        print(f"running the {tyre}-tyre turn ...", flush=True)
+        rows.append(_run(dict(base, tyre=tyre)))
+    print(f"\n{'tyre':10s} {'steps':>6s} {'sim s':>6s} {'build s':>8s} {'settle s':>9s} "
+          f"{'dynamic s':>10s} {'RTF dyn':>8s} {'x peer':>7s} {'Newton/step':>12s} "
+          f"{'Jacobians':>10s}")
+    peer = rows[0]["dynamic_s"] / rows[0]["simulated_s"]
+    for r in rows:
+        newton = sum(p["newton_iterations"] for p in r["phases"])
+        jac = sum(p["jacobians"] for p in r["phases"])
+        print(f"{r['tyre']:10s} {r['steps']:6d} {r['simulated_s']:6.2f} {r['build_s']:8.1f} "
+              f"{r['settle_s']:9.2f} {r['dynamic_s']:10.1f} {r['rtf_dynamic']:8.3f} "
+              f"{r['dynamic_s'] / r['simulated_s'] / peer:7.1f} "
+              f"{newton / max(r['steps'], 1):12.1f} {jac:10d}")
+    for r in rows:
+        print(f"  {r['tyre']}: completed {r['completed']}, lateral acceleration "
+              f"{r['lateral_acceleration']}, events {r['events']}")
+    if "--json" in argv:
+        Path(argv[argv.index("--json") + 1]).write_text(json.dumps(rows, indent=1))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
