@@ -24,7 +24,7 @@ EXAMPLE = Path(__file__).parents[1] / "examples" / "fsae2012"
 # mu = 1.5: the front-wheel drive of the speed ramp (4 m/s^2 on the front axle's share of the
 # weight) stays inside the friction circle, so the wheels roll without sliding
 ROLLING = TurnOptions(speed=8.0, radius=15.0, angle=math.radians(40), ramp_time=2.0,
-                      hold_time=0.5, steer_time=0.5, tyre="rolling", mu=1.5,
+                      hold_time=0.5, steer_time=0.5, tyre="rolling", mu=1.5, turn_step=0.01,
                       kinematics="rigid", mesh=MeshOptions(order=1, elements_per_member=2))
 
 
@@ -58,8 +58,8 @@ def test_steady_lateral_acceleration_is_v2_over_r(right):
     assert m["radius_m"] == pytest.approx(15.0, rel=0.03)
     t_turn = right.dataset.attrs["turn_start_s"]
     assert not [e for e in right.events if e.kind == "diverged"]
-    # the step in the ramp's acceleration at its start (t = 1 s) briefly unloads and slides
-    # the driven front wheels (reported); in the turn nothing slides or lifts
+    # in the turn nothing slides or lifts (the speed ramp may: a driven front axle at mu 1.5
+    # is near its limit when the ramp's step in acceleration pitches the car; reported)
     turn = [e for e in right.events if e.time >= t_turn]
     assert not [e for e in turn if e.kind in ("sliding", "wheel_lift")]
     use = right.dataset["friction_use"].values[right.steady_window()]

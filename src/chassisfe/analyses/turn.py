@@ -272,6 +272,24 @@ def plot_turn(ds: xr.Dataset, out, name: str = "") -> list:
     ax.set_ylabel("spring length change (mm, extension +)")
     ax.legend()
     files.append(_save(fig, out / "turn_springs.png"))
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    keep = np.r_[True, np.diff(t) > 1e-12]
+    v = ds["chassis_v"].values[keep, :2]
+    speed = np.linalg.norm(v, axis=1)
+    yaw_rate = np.gradient(ds["yaw"].values[keep], t[keep])
+    acc = np.gradient(v, t[keep], axis=0)
+    lat = (v[:, 0] * acc[:, 1] - v[:, 1] * acc[:, 0]) / np.maximum(speed, 1e-9)
+    for ax, y, lab in zip(axes, (speed, np.degrees(yaw_rate), lat),
+                          ("speed (m/s)", "yaw rate (deg/s)", "lateral acc. (m/s^2)")):
+        ax.plot(t[keep], y)
+        ax.axvline(ts, color="grey", lw=0.8)
+        ax.set_ylabel(lab)
+    axes[2].axhline(ds.attrs["lateral_acceleration_m_per_s2"], color="k", ls=":", lw=0.8,
+                    label="v^2/R (Eq. 6.5)")
+    axes[2].legend(fontsize=8)
+    axes[2].set_xlabel("time (s)")
+    axes[0].set_title(f"{name} chassis centre of mass")
+    files.append(_save(fig, out / "turn_motion.png"))
     fig, ax = plt.subplots(figsize=(9, 5))
     mag = np.linalg.norm(ds["pickup_force"].values, axis=2)
     order = np.argsort(-mag[t >= ts].max(axis=0)) if (t >= ts).any() else range(0)

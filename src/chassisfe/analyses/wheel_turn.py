@@ -179,8 +179,8 @@ def run(vehicle: Vehicle, options: _turn.TurnOptions, progress=None) -> WheelTur
     ds.attrs.update(vehicle=vehicle.name, variant=vehicle.variant, tyre=options.tyre)
     # the connector tyres are off after the switch: their tension says nothing then
     r.events[:] = [e for e in r.events if not (e.kind == "wheel_lift"
-                                               and e.time > m.gravity_time + 1e-9)]
-    events = _wheel_events(ds, m.gravity_time, options.mu if options.tyre == "rolling"
+                                               and e.time > m.ramp_start + 1e-9)]
+    events = _wheel_events(ds, m.ramp_start, options.mu if options.tyre == "rolling"
                            else None, m.lateral_acceleration, m.turn_start)
     return WheelTurnResult(vehicle.name, vehicle.variant, options, ds, r,
                            vm.reduction.basis.n_modes if vm.reduction is not None else 0,
@@ -213,7 +213,7 @@ def dataset(vm, r: WheelTurnRun, bulkheads=()) -> xr.Dataset:
     ds["rack_input"] = (("time",), np.array([m.rack_at(x) for x in t]))
     ds.attrs.update({"vehicle_mass_kg": float(vm.total_mass),
                      "turn_start_s": m.turn_start, "steer_start_s": m.turn_start,
-                     "steer_time_s": m.steer_time, "switch_to_wheels_s": m.gravity_time,
+                     "steer_time_s": m.steer_time, "switch_to_wheels_s": m.ramp_start,
                      "tyre_forces": "SAE contact axes: x heading, y right, z down; road on tyre"})
     return ds
 
@@ -236,10 +236,38 @@ def _slip_history(r: WheelTurnRun):
         R = rec.array("wheel_rot", (c,)).reshape(n, 3, 3)
         v, om = rec.array("wheel_v_centre", (c,)), rec.array("wheel_omega", (c,))
         cs = contact_forces(m.tyre, w, rec.array("wheel_x", (c,)), v, R, om, m.v_low)
-        on = rec.times() > m.gravity_time + 1e-9          # the slip tyres act after the switch
+        on = rec.times() > m.ramp_start + 1e-9            # the slip tyres act after the switch
         for k in ("fx", "fy", "fz", "kappa", "alpha"):
             out[k][:, j] = np.where(on, getattr(cs, k), 0.0)
         out["omega"][:, j] = rolling_speed(om, R[:, :, 2])
         out["speed"][:, j] = np.abs(np.einsum("ni,ni->n", v, cs.heading))
         heading[:, j], point[:, j] = cs.heading, cs.point
     return SimpleNamespace(corners=corners, heading=heading, point=point, **out)
+
+
+def plot_tyres(ds: xr.Dataset, out, name: str = "") -> list:
+    """Per wheel over time: load F_z, side force F_y, longitudinal force F_x, slip angle and
+    slip ratio (SAE contact axes)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from pathlib import Path
+
+    t = ds["time"].values
+    after = t >= ds.attrs["switch_to_wheels_s"]
+    rows = (("tyre_fz", 1.0, "F_z (N)"), ("tyre_fy", 1.0, "F_y (N)"), ("tyre_fx", 1.0, "F_x (N)"),
+            ("slip_angle", 180 / np.pi, "slip angle (deg)"), ("slip_ratio", 1.0, "slip ratio"))
+    fig, axes = plt.subplots(len(rows), 1, figsize=(8, 10), sharex=True)
+    for ax, (key, scale, label) in zip(axes, rows):
+        for c in ds["corner"].values:
+            ax.plot(t[after], ds[key].sel(corner=c).values[after] * scale, label=str(c))
+        ax.axvline(ds.attrs["turn_start_s"], color="grey", lw=0.8)
+        ax.set_ylabel(label)
+    axes[0].legend(ncol=4, fontsize=8)
+    axes[0].set_title(f"{name} {ds.attrs.get('tyre', '')} tyres (road on tyre, SAE)")
+    axes[-1].set_xlabel("time (s)")
+    fig.tight_layout()
+    path = Path(out) / "turn_tyres.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return [path]

@@ -40,7 +40,8 @@ def register(app: typer.Typer) -> None:
         hold: float = typer.Option(4.5, help="time at speed before steering (s)"),
         steer_time: float = typer.Option(None, "--steer-time", help="rack ramp time (s); "
                                          "0.5 on connector tyres, 1.0 on wheels"),
-        turn_step: float = typer.Option(0.005, "--turn-step", help="time step in the turn (s)"),
+        turn_step: float = typer.Option(None, "--turn-step", help="time step in the turn (s); "
+                                        "0.005 on connector tyres, 0.01 on wheels"),
         modes: int = typer.Option(20, help="fixed-interface chassis modes"),
         order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
         elements: int = typer.Option(4, help="chassis elements per member"),
@@ -58,6 +59,8 @@ def register(app: typer.Typer) -> None:
                                  field="tyre")
             if steer_time is None:
                 steer_time = 0.5 if tyre == "connector" else 1.0
+            if turn_step is None:        # on wheels 0.01 s gives the 0.005 s turn to 3e-5
+                turn_step = 0.005 if tyre == "connector" else 0.01
             if not mu > 0:
                 raise InputError("--mu must be > 0", field="mu")
             if (radius is None) == (accel is None):
@@ -87,7 +90,12 @@ def register(app: typer.Typer) -> None:
             result = _run_with_progress(analysis, vehicle, options)
             with step(f"writing {out}"), staged_output(out) as stage:
                 save(result.dataset, stage / "history.nc")
-                analysis.plot_turn(result.dataset, stage, f"{vehicle.name} ({vehicle.variant})")
+                title = f"{vehicle.name} ({vehicle.variant})"
+                analysis.plot_turn(result.dataset, stage, title)
+                if tyre != "connector":
+                    from ..analyses.wheel_turn import plot_tyres
+
+                    plot_tyres(result.dataset, stage, title)
                 summary = result.summary()
                 summary["command"] = command_line()
                 summary["occupants"] = list(vehicle.occupants.names)

@@ -3,7 +3,11 @@
 **Rolling tyre** (thesis 6.2.2, Tables 6.6-6.8), :class:`RollingTurn`:
 
 1. **gravity**: the static settle on the connector tyres, as in the bump (a rolling disc cannot
-   be settled statically in exudyn); the wheels' spin locked;
+   be settled statically in exudyn); the wheels' spin locked; then **release**
+   (``release_time``, at rest): the ground nodes slide (Table 6.2) and the settle's in-plane
+   reactions are let go gradually (``mbd/settle.py``), so the suspension relaxes its scrub
+   before the discs take over (switched at once, the discs took 1.7 kN of stored in-plane force
+   and slid);
 2. the connector tyres are switched off and the rigid rolling discs on (friction mu, penetration
    on the tyre's radial rate); **velocity**: the front wheels' spin rate relative to their
    uprights ramps linearly to omega = v / r (Eq. 6.10) over ``ramp_time`` and holds; the rear
@@ -37,7 +41,7 @@ from .manoeuvres import Phase, run_phases
 from .settle import settle
 from .tyre_force import SpeedController, SpeedDrive, add_rear_drive, add_slip_tyres
 from .turn import TurnRun, _add_steer_offset, _steered_front
-from .vehicle import DOF_NAMES, VehicleMBD
+from .vehicle import DOF_NAMES, TABLE_6_2, VehicleMBD
 from .wheels import Wheel, WheelOptions, add_wheels, attach_wheel_sensors, switch_to_wheels
 
 ROLLING = DOF_NAMES               # ground nodes after the switch: all pinned (they carry nothing)
@@ -78,6 +82,7 @@ class WheelTurn:
     rho_inf: float = 0.8
     wheels: WheelOptions = WheelOptions()
 
+    release_time: float = 0.8
     newton_contractivity: float = 0.5
     newton_iterations: int = 8
 
@@ -86,8 +91,13 @@ class WheelTurn:
         return self.speed ** 2 / abs(self.radius)          # Eq. 6.5
 
     @property
+    def ramp_start(self) -> float:
+        """End of the release step: the wheels take over and the speed ramp starts."""
+        return self.gravity_time + self.release_time
+
+    @property
     def turn_start(self) -> float:
-        return self.gravity_time + self.ramp_time + self.hold_time
+        return self.ramp_start + self.ramp_time + self.hold_time
 
     def tune_settings(self, ss) -> None:
         """Modified Newton: how slowly it may contract (and for how many iterations) before
@@ -108,12 +118,13 @@ class WheelTurn:
 
     def speed_at(self, t: float) -> float:
         """Target straight-line speed: a linear ramp from the end of the settle."""
-        return self.speed * min(1.0, max(0.0, (t - self.gravity_time) / self.ramp_time))
+        return self.speed * min(1.0, max(0.0, (t - self.ramp_start) / self.ramp_time))
 
     def phases(self) -> list[Phase]:
-        t1 = self.gravity_time
+        t0, t1 = self.gravity_time, self.ramp_start
         t2, t3 = t1 + self.ramp_time, t1 + self.ramp_time + self.hold_time
-        out = [Phase("ramp", t1, t2, self.ramp_step, ROLLING),
+        out = [Phase("release", t0, t1, self.ramp_step, TABLE_6_2),
+               Phase("ramp", t1, t2, self.ramp_step, ROLLING),
                Phase("hold", t2, t3, self.ramp_step, ROLLING),
                Phase("turn", t3, t3 + self.turn_duration, self.turn_step, ROLLING)]
         return [p for p in out if p.t1 - p.t0 > 1e-12]
@@ -180,7 +191,9 @@ def _settle_and_run(vm, m: WheelTurn, wheels, rec, on_switch, tyre, progress):
     vm.set_steering_held(True)
 
     def on_phase(ph: Phase) -> None:
-        if ph is phases[0]:
+        if ph.name == "release":
+            vm.set_ground(ph.pinned)
+        elif ph.name == "ramp":
             on_switch()
     return run_phases(vm, m, phases, run, rec, t_start, progress, on_phase)
 
@@ -212,7 +225,7 @@ class SlipTurn(WheelTurn):
     v_low: float = 0.5
 
     def target_accel(self, t: float) -> float:
-        inside = self.gravity_time < t < self.gravity_time + self.ramp_time
+        inside = self.ramp_start < t < self.ramp_start + self.ramp_time
         return self.speed / self.ramp_time if inside else 0.0
 
 
