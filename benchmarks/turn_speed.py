@@ -34,7 +34,8 @@ def child(spec: dict) -> dict:
     opts = TurnOptions(speed=11.176, radius=30.0, angle=math.radians(spec["angle"]),
                        ramp_time=spec["ramp"], hold_time=spec["hold"], tyre=spec["tyre"],
                        mu=4.5, kinematics="rigid",
-                       steer_time=0.5 if spec["tyre"] == "connector" else 1.0)
+                       steer_time=0.5 if spec["tyre"] == "connector" else 1.0,
+                       turn_step=0.005 if spec["tyre"] == "connector" else 0.01)   # the CLI's
     result = run(load_vehicle(EXAMPLE), opts)
     s = result.summary()
     wall = s["wall_s"]

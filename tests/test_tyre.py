@@ -201,3 +201,21 @@ def test_contact_axes_camber_and_rolling_speed():
     np.testing.assert_allclose(y[:, 2], 0, atol=1e-12)
     # rolling forward at 80 rad/s: the angular velocity points to the wheel's left (-y)
     assert rolling_speed(-80 * axis[0], axis[0]) == pytest.approx(80.0)
+
+
+def test_symmetric_tyre_mirrors_left_and_right():
+    """``symmetric()`` leaves the book tyre's shape but no pull: zero force at zero slip and
+    camber, and (kappa, -alpha, -gamma) is the mirror of (kappa, alpha, gamma) with camber."""
+    t = PACEJKA_205_60R15.scaled(LFZO=0.15).symmetric()
+    zero = magic_formula(t, 600.0, 0.0, 0.0, 0.0)
+    assert abs(zero.fx) < 1e-9 and abs(zero.fy) < 1e-9 and abs(zero.mz) < 1e-9
+    assert abs(magic_formula(PACEJKA_205_60R15.scaled(LFZO=0.15), 600.0, 0, 0, 0).fy) > 1
+    k, a = np.meshgrid(np.linspace(-0.3, 0.3, 13), np.linspace(-12, 12, 13) * DEG)
+    for gamma in (0.0, 2 * DEG):
+        f, g = magic_formula(t, 600.0, k, a, gamma), magic_formula(t, 600.0, k, -a, -gamma)
+        np.testing.assert_allclose(g.fy, -f.fy, atol=1e-9)
+        np.testing.assert_allclose(g.mz, -f.mz, atol=1e-9)
+        np.testing.assert_allclose(g.fx, f.fx, atol=1e-9)
+    plain = magic_formula(PACEJKA_205_60R15, 3000.0, 0.05, 4 * DEG)
+    sym = magic_formula(PACEJKA_205_60R15.symmetric(), 3000.0, 0.05, 4 * DEG)
+    assert sym.fy == pytest.approx(plain.fy, rel=0.05)        # the shape is kept

@@ -1,6 +1,8 @@
-"""The rolling-tyre constant-radius turn (thesis 6.2.2): straight-line speed = omega r (Eq.
-6.10), the steady lateral acceleration = v^2 / R, roll towards the outside, left/right mirror
-symmetry, the friction events, the command line. Short manoeuvres on a coarse chassis mesh."""
+"""The turn on spinning wheels. Rolling tyre (thesis 6.2.2): straight-line speed = omega r
+(Eq. 6.10), the steady lateral acceleration = v^2 / R, Newton's law across the car, roll
+towards the outside, left/right mirror symmetry, the friction events, the command line. Slip
+tyre (7.2.1): the speed controller, Newton's law, slip signs, left/right mirror. Short
+manoeuvres on a coarse chassis mesh."""
 
 from __future__ import annotations
 
@@ -100,8 +102,12 @@ def test_friction_limit_and_sliding_are_reported(right):
                            ds.attrs["turn_start_s"])
     kinds = {e.kind for e in events}
     assert "friction_limit" in kinds            # 4.3 m/s^2 is beyond 0.2 g
-    lim = next(e for e in events if e.kind == "friction_limit")
-    assert lim.time == pytest.approx(ds.attrs["turn_start_s"])
+    # the same forces at mu = 0.2 would slide the outside wheels, first in the turn (the
+    # steady outside front tyre uses more than 0.2 of its load)
+    slides = {e.where: e.time for e in events if e.kind == "sliding"}
+    assert "LF" in slides and "LR" in slides
+    turn = ds.attrs["turn_start_s"]
+    assert not [e for e in right.events if e.kind == "sliding" and e.time > turn]
 
 
 def test_cli_rejects_an_unknown_tyre():
@@ -140,3 +146,16 @@ def test_slip_tyre_turn_holds_speed_and_newtons_law(slip):
     kappa = ds["slip_ratio"].values[steady].mean(axis=0)
     assert kappa[corners.index("LR")] > 0 and kappa[corners.index("RR")] > 0
     assert abs(kappa[corners.index("LF")]) < 0.01
+
+
+@pytest.fixture(scope="module")
+def slip_left(vehicle):
+    return run(vehicle, replace(SLIP, direction="left"))
+
+
+def test_slip_left_turn_mirrors_the_right(slip, slip_left):
+    a, b = slip.chassis_motion(), slip_left.chassis_motion()
+    for k in ("lateral_acceleration_m_per_s2", "radius_m", "speed_m_per_s"):
+        assert b[k] == pytest.approx(a[k], rel=0.01)
+    ra, rb = slip.summary()["roll_deg"]["change"], slip_left.summary()["roll_deg"]["change"]
+    assert rb == pytest.approx(-ra, rel=0.02)

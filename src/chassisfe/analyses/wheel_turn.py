@@ -12,13 +12,13 @@ is measured on the chassis: speed |v|, lateral acceleration |v x a| / |v| and ra
 
 from __future__ import annotations
 
-import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import xarray as xr
 
+from ..errors import InputError
 from ..io.suspension_file import vehicle_suspension
 from ..mbd.manoeuvres import Event
 from ..mbd.vehicle import MBDOptions, build_vehicle_mbd
@@ -35,7 +35,8 @@ G = 9.80665
 #: The book's 205/60R15 tyre (Fz0 = 4000 N) at an FSAE corner load: the Magic Formula's own
 #: nominal-load scaling LFZO puts its nominal load at 600 N (Pacejka 4.3.2: the load
 #: dependence is in df_z = (F_z - F_z0') / F_z0'), so slip stiffness and friction per unit load
-#: keep the book's shape at the example's 540-680 N wheel loads.
+#: keep the book's shape at the example's 390-600 N wheel loads; made symmetric
+#: (``MagicFormulaTyre.symmetric``: one set on all four wheels) with r0 the wheel's radius.
 FSAE_NOMINAL_LOAD = 600.0
 #: Slip regularisation speed (m/s, ``slip_quantities``' v_low): 0.5 did not converge from rest
 #: at 10 ms steps; at 11 m/s, 1.0 changes the slips by 0.4 %.
@@ -101,6 +102,8 @@ class WheelTurnResult(_turn.TurnResult):
         motion = self.chassis_motion()
         out.update({
             "tyre": self.options.tyre,
+            "kinematics": self.options.kinematics if self.options.tyre == "rolling"
+            else "force-driven",
             "steady_chassis": motion,
             "steady_lateral_acceleration_m_per_s2": motion["lateral_acceleration_m_per_s2"],
             "straight_line_speed": self.straight_line_speed(),
@@ -127,6 +130,9 @@ def _wheel_events(ds: xr.Dataset, switch_time: float, mu: float | None,
     target lateral acceleration beyond mu g, each with its first time."""
     t = ds["time"].values
     after = t > switch_time + 1e-9
+    use = np.hypot(ds["tyre_fx"].values, ds["tyre_fy"].values) / np.maximum(
+        (mu or 1.0) * ds["tyre_fz"].values, 1e-9)
+    corners = list(ds["corner"].values)
     events = []
     if mu is not None and target_accel > mu * G:
         events.append(Event("friction_limit", turn_start, "car",
@@ -139,16 +145,31 @@ def _wheel_events(ds: xr.Dataset, switch_time: float, mu: float | None,
             events.append(Event("wheel_lift", float(t[lift[0]]), str(c),
                                 "no contact load: the wheel has left the ground"))
         if mu is not None:
-            use = ds["friction_use"].sel(corner=c).values
-            slide = np.flatnonzero(after & (use > 0.99))
+            u = np.where(fz > 0, use[:, corners.index(c)], 0.0)
+            slide = np.flatnonzero(after & (u > 0.99))
             if len(slide):
                 events.append(Event("sliding", float(t[slide[0]]), str(c),
-                                    f"friction use {use[slide[0]]:.3f}: the tyre slides "
+                                    f"friction use {u[slide[0]]:.3f}: the tyre slides "
                                     f"(mu = {mu:g})"))
     return events
 
 
+def _check(options: _turn.TurnOptions) -> None:
+    """One-line errors before the (slow) build."""
+    if options.tyre not in ("rolling", "slip"):
+        raise InputError(f"tyre must be rolling or slip here, got {options.tyre!r}",
+                         field="tyre")
+    if options.kinematics not in ("thesis", "rigid"):
+        raise InputError(f"kinematics must be thesis or rigid, got {options.kinematics!r}",
+                         field="kinematics")
+    for name in ("mu", "slip_zone", "turn_step", "ramp_step", "speed", "ramp_time"):
+        value = getattr(options, name)
+        if not value > 0:
+            raise InputError(f"must be > 0, got {value!r}", field=name)
+
+
 def run(vehicle: Vehicle, options: _turn.TurnOptions, progress=None) -> WheelTurnResult:
+    _check(options)
     rack = _turn.steering_input(vehicle, options)
     table = steer_table(vehicle, rack)
     _bump.choose_exudyn_module(options.fast_module)
@@ -167,7 +188,10 @@ def run(vehicle: Vehicle, options: _turn.TurnOptions, progress=None) -> WheelTur
                         wheels=WheelOptions(mu=options.mu, slip_zone=options.slip_zone))
         r = run_rolling_turn(vm, m, nodes=nodes, progress=progress)
     elif options.tyre == "slip":
-        tyre = PACEJKA_205_60R15.scaled(LFZO=FSAE_NOMINAL_LOAD / PACEJKA_205_60R15.fz0)
+        radius = float(np.mean([a.tyre.radius for a in vm.fe.suspension.axles.values()]))
+        tyre = replace(PACEJKA_205_60R15.scaled(LFZO=FSAE_NOMINAL_LOAD
+                                                / PACEJKA_205_60R15.fz0).symmetric(),
+                       r0=radius)
         # 10 ms at most in the speed ramp: below ~2 m/s the regularised slips (v_low) make
         # the tyre a stiff damper the 20 ms step cannot take
         common["ramp_step"] = min(common["ramp_step"], 0.01)
@@ -212,6 +236,8 @@ def dataset(vm, r: WheelTurnRun, bulkheads=()) -> xr.Dataset:
     t = ds["time"].values
     ds["rack_input"] = (("time",), np.array([m.rack_at(x) for x in t]))
     ds.attrs.update({"vehicle_mass_kg": float(vm.total_mass),
+                     "ramp_end_s": m.ramp_start + m.ramp_time,
+                     "hold_end_s": m.turn_start,
                      "turn_start_s": m.turn_start, "steer_start_s": m.turn_start,
                      "steer_time_s": m.steer_time, "switch_to_wheels_s": m.ramp_start,
                      "tyre_forces": "SAE contact axes: x heading, y right, z down; road on tyre"})

@@ -48,8 +48,10 @@ def register(app: typer.Typer) -> None:
         no_occupants: bool = typer.Option(False, "--no-occupants",
                                           help="leave the driver and engine out"),
     ):
-        """Gravity, speed, steering input (Eq. 6.4) and a constant-radius turn with the front
-        ground nodes on the paths of Eqs. 6.5-6.9. Writes history.nc, turn_*.png and
+        """Gravity, speed, steering input (Eq. 6.4) and a constant-radius turn: on connector
+        tyres the front ground nodes follow Eqs. 6.5-6.9; on rolling tyres the front wheels
+        spin at omega = v / r (Eq. 6.10) through the same equations; on slip tyres a rear-wheel
+        speed controller drives and the tyre forces steer. Writes history.nc, turn_*.png and
         summary.json."""
         from ..analyses import turn as analysis
 
@@ -65,9 +67,10 @@ def register(app: typer.Typer) -> None:
                 raise InputError("--mu must be > 0", field="mu")
             if (radius is None) == (accel is None):
                 raise InputError("give one of --radius or --accel", field="radius")
-            if speed <= 0 or angle <= 0 or ramp <= 0 or hold < 0 or steer_time < 0:
-                raise InputError("speed, angle and ramp must be > 0; hold, steer-time >= 0",
-                                 field="speed")
+            if speed <= 0 or angle <= 0 or ramp <= 0 or hold < 0 or steer_time < 0 \
+                    or turn_step <= 0:
+                raise InputError("speed, angle, ramp and turn-step must be > 0; hold, "
+                                 "steer-time >= 0", field="speed")
             if kinematics not in ("thesis", "rigid"):
                 raise InputError("--kinematics must be thesis or rigid", field="kinematics")
             if accel is not None:

@@ -70,7 +70,7 @@ class ContactState:
 
 
 def contact_forces(tyre: MagicFormulaTyre, wheel: Wheel, c, v, R, om,
-                   v_low: float = 0.5) -> ContactState:
+                   v_low: float = 1.0) -> ContactState:
     """The slip tyre's forces from wheel-centre positions ``c``, velocities ``v``, rotation
     matrices ``R`` (local z the spin axis) and angular velocities ``om`` (arrays (..., 3)).
 
@@ -100,7 +100,7 @@ class SlipTyre:
     """The slip tyre's load on one wheel, evaluated once per state (the force and the torque
     load share it); zero until ``active``."""
 
-    def __init__(self, tyre: MagicFormulaTyre, wheel: Wheel, v_low: float = 0.5):
+    def __init__(self, tyre: MagicFormulaTyre, wheel: Wheel, v_low: float = 1.0):
         self.tyre, self.wheel, self.v_low = tyre, wheel, v_low
         self.active = False
         self._key, self._value = None, (np.zeros(3), np.zeros(3))
@@ -117,7 +117,7 @@ class SlipTyre:
 
 
 def add_slip_tyres(vm: VehicleMBD, wheels: dict[str, Wheel], tyre: MagicFormulaTyre,
-                   v_low: float = 0.5) -> dict[str, SlipTyre]:
+                   v_low: float = 1.0) -> dict[str, SlipTyre]:
     """A Magic Formula force and torque load on every wheel (zero until the discs are on)."""
     import exudyn.itemInterface as eii
 

@@ -19,9 +19,9 @@
    "rigid", v_wc = v R_wc / R), each turned into omega = v_wc / r; then both are held until the
    car has gone ``angle`` round the circle.
 
-**Slip tyre** (7.2.1), :class:`SlipTurn`: the same settle and switch, but the discs carry no
-friction (they give the vertical load) and the Magic Formula forces of ``mbd/tyre_force.py`` act
-at the contact points; the rear wheels are driven by a torque from a speed controller
+**Slip tyre** (7.2.1), :class:`SlipTurn`: the same settle, release and switch, but the discs
+stay off: the slip tyre of ``mbd/tyre_force.py`` (vertical load from the penetration, Magic
+Formula forces at the contact point) acts on each wheel; the rear wheels are driven by a torque from a speed controller
 (``SpeedController``: a PI law on the chassis's forward speed, the stand-in for engine and
 differential; open differential: equal torque left and right, reacted by the chassis), the front
 wheels roll freely; the rack ramps to the Eq. 6.4 input and is held: the path follows from the
@@ -42,7 +42,8 @@ from .settle import settle
 from .tyre_force import SpeedController, SpeedDrive, add_rear_drive, add_slip_tyres
 from .turn import TurnRun, _add_steer_offset, _steered_front
 from .vehicle import DOF_NAMES, TABLE_6_2, VehicleMBD
-from .wheels import Wheel, WheelOptions, add_wheels, attach_wheel_sensors, switch_to_wheels
+from .settle import RELEASE_TIME
+from .wheels import WheelOptions, add_wheels, attach_wheel_sensors, switch_to_wheels
 
 ROLLING = DOF_NAMES               # ground nodes after the switch: all pinned (they carry nothing)
 
@@ -105,7 +106,11 @@ class WheelTurn:
         (the slip tyre's forces) by numerical differentiation."""
         ss.timeIntegration.newton.modifiedNewtonContractivity = self.newton_contractivity
         ss.timeIntegration.newton.maxModifiedNewtonIterations = self.newton_iterations
-        ss.timeIntegration.computeLoadsJacobian = 2
+
+    def __post_init__(self):
+        if self.release_time < RELEASE_TIME:
+            raise ValueError(f"release_time {self.release_time} s is shorter than the settle's "
+                             f"release of its reactions ({RELEASE_TIME} s)")
 
     @property
     def turn_duration(self) -> float:
@@ -153,6 +158,7 @@ class RollingTurn(WheelTurn):
 class WheelTurnRun(TurnRun):
     wheels: dict = None
     tyre: str = "rolling"
+    drive: object = None         # the slip tyre's speed controller
 
 
 def _prepare(vm: VehicleMBD, m: WheelTurn, nodes):
@@ -222,7 +228,11 @@ class SlipTurn(WheelTurn):
 
     tyre: object = None
     controller: SpeedController = SpeedController()
-    v_low: float = 0.5
+    v_low: float = 1.0
+
+    def tune_settings(self, ss) -> None:
+        super().tune_settings(ss)
+        ss.timeIntegration.computeLoadsJacobian = 2       # the tyre loads' stiffness
 
     def target_accel(self, t: float) -> float:
         inside = self.ramp_start < t < self.ramp_start + self.ramp_time

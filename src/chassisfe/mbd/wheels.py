@@ -29,10 +29,11 @@ forward rolling (x forward, z down) is a negative spin rate, omega_y = -v / r.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..errors import InputError
 from .vehicle import DOF_NAMES, VehicleMBD
 
 UP = np.array([0.0, 0.0, -1.0])              # ground normal (SAE z down)
@@ -40,9 +41,9 @@ UP = np.array([0.0, 0.0, -1.0])              # ground normal (SAE z down)
 
 @dataclass(frozen=True)
 class WheelOptions:
-    """``mu``: friction coefficient of the rolling tyre (both directions; 0 for the slip tyre,
-    whose forces come from its own model); ``slip_zone`` (m/s): slip velocity of full friction;
-    ``spin_gyration``: spin radius of gyration / tyre radius."""
+    """``mu``: friction coefficient of the rolling tyre's disc (both directions; the slip tyre
+    switches the discs off and carries its own contact); ``slip_zone`` (m/s): slip velocity of
+    full friction; ``spin_gyration``: spin radius of gyration / tyre radius."""
 
     mu: float = 1.0
     slip_zone: float = 0.05
@@ -67,7 +68,6 @@ class Wheel:
     ground_z: float = 0.0       # ground plane (SAE z, m)
     stiffness: float = 0.0      # tyre radial rate (N/m) and damping (N s/m)
     damping: float = 0.0
-    extra: dict = field(default_factory=dict)
 
 
 def _frame(axis: np.ndarray) -> np.ndarray:
@@ -82,8 +82,10 @@ def _frame(axis: np.ndarray) -> np.ndarray:
 
 def add_wheels(vm: VehicleMBD, options: WheelOptions = WheelOptions()) -> dict[str, Wheel]:
     """A wheel at every corner of ``vm`` (module docstring), before ``mbs.Assemble``; the wheel
-    masses move from the upright bodies to the wheels (``vm.layout.bodies`` updated so the
-    vehicle's mass and centre of mass stay what the settle checks)."""
+    masses move from the upright bodies to the wheels (``vm.layout.bodies`` updated, so the
+    settle checks the mass and centre of mass as simulated: the total mass stays, the centre
+    of mass moves by the few mm the wheel's mass moves from the upright's centre to the wheel
+    centre)."""
     import exudyn as exu
     import exudyn.itemInterface as eii
     from exudyn.rigidBodyUtilities import RigidBodyInertia
@@ -103,11 +105,12 @@ def add_wheels(vm: VehicleMBD, options: WheelOptions = WheelOptions()) -> dict[s
         up_obj, _ = vm.bodies[up_name]
         up = vm.layout.bodies[up_name]
         if not 0 < m_w < up.mass:
-            raise ValueError(f"corner {c}: wheel_mass {m_w} kg must be > 0 and below the "
-                             f"upright body's {up.mass:.3f} kg for a spinning wheel")
+            raise InputError(f"corner {c}: a spinning wheel needs wheel_mass_kg > 0 and below "
+                             f"the upright body's {up.mass:.3f} kg, got {m_w:g}",
+                             field=f"axles.{corner.axle}.wheel_mass_kg")
         keep = (up.mass - m_w) / up.mass
-        vm.layout.bodies[up_name] = replace(up, mass=up.mass - m_w, inertia=up.inertia * keep)
         J = up.inertia * keep
+        vm.layout.bodies[up_name] = replace(up, mass=up.mass - m_w, inertia=J)
         mbs.SetObjectParameter(up_obj, "mass", up.mass - m_w)
         mbs.SetObjectParameter(up_obj, "inertia",
                                [J[0, 0], J[1, 1], J[2, 2], J[1, 2], J[0, 2], J[0, 1]])
@@ -203,7 +206,7 @@ class ContactHistory:
     """The contact of each wheel over time, in SAE contact axes (x heading, y right, z down):
     forces ``fx``, ``fy`` (road on tyre) and ``fz`` (>= 0, load), slip ratio ``kappa``
     ((Omega r - V_cx) / |V_cx|), slip angle ``alpha`` (rad, arctan(V_cy / |V_cx|)), the
-    friction use ``sqrt(fx^2 + fy^2) / (mu fz)``; arrays (time, corner)."""
+    rolling speed ``omega``, the contact point; arrays (time, corner)."""
 
     corners: tuple[str, ...]
     fx: np.ndarray
@@ -217,10 +220,8 @@ class ContactHistory:
     point: np.ndarray            # contact point (time, corner, 3)
 
 
-def contact_history(rec, wheels: dict[str, Wheel], forces=None) -> ContactHistory:
-    """Slips and forces from the recorded channels. ``forces`` (time, corner, 3): a global
-    force on the tyre added to the rolling disc's (the slip tyre's, whose disc has no
-    friction and gives only the load)."""
+def contact_history(rec, wheels: dict[str, Wheel]) -> ContactHistory:
+    """The rolling discs' slips and forces from the recorded channels."""
     corners = tuple(wheels)
     n = len(rec.times())
     out = {k: np.zeros((n, len(corners))) for k in ("fx", "fy", "fz", "kappa", "alpha", "omega",
@@ -237,8 +238,6 @@ def contact_history(rec, wheels: dict[str, Wheel], forces=None) -> ContactHistor
         F = rec.array("contact_frame", (c,)).reshape(n, 3, 3)
         f_local = rec.array("contact_force", (c,))
         f = np.einsum("nij,nj->ni", F, f_local)
-        if forces is not None:
-            f = f + forces[:, j]
         vt = rec.array("trail_v", (c,))
         om = rec.array("wheel_omega", (c,))
         vx = np.einsum("ni,ni->n", vt, hx)

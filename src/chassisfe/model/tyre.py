@@ -57,7 +57,11 @@ COEFFICIENTS = (
     "QDZ10 QDZ11 QEZ1 QEZ2 QEZ3 QEZ4 QEZ5 QHZ1 QHZ2 QHZ3 QHZ4 SSZ1 SSZ2 SSZ3 SSZ4").split()
 SCALING = ("LFZO LCX LMUX LEX LKX LHX LVX LCY LMUY LEY LKY LKYC LHY LVY "
            "LXAL LYKA LVYKA LTR LRES LS").split()
-DEFAULTS = {"PKY4": 2.0}  # p_Ky4 = 2 is the MF 5.2 / 2nd-edition form of K_y,alpha
+DEFAULTS = {"PKY4": 2.0}
+#: coefficients that make a tyre pull at zero slip and camber (``MagicFormulaTyre.symmetric``)
+SIDE_OFFSETS = ("PHX1", "PHX2", "PVX1", "PVX2", "RHX1", "PHY1", "PHY2", "PVY1", "PVY2",
+                "RHY1", "RHY2", "RVY1", "RVY2", "RBY3", "PEY3", "QEZ4", "QHZ1", "QHZ2", "QDZ6", "QDZ7", "SSZ1",
+                "SSZ2")  # p_Ky4 = 2 is the MF 5.2 / 2nd-edition form of K_y,alpha
 _EPS = 1e-9
 
 
@@ -104,6 +108,17 @@ class MagicFormulaTyre:
     def scaled(self, **factors: float) -> "MagicFormulaTyre":
         """The same tyre with scaling factors changed, e.g. ``scaled(LMUY=1.4, LKY=1.8)``."""
         return replace(self, scaling={**self.scaling, **factors})
+
+    def symmetric(self) -> "MagicFormulaTyre":
+        """The same tyre without the terms that make it pull to one side at zero slip and
+        camber, or differently to the left and the right (conicity and ply steer): the shifts
+        of F_x, F_y and M_z, the residual-torque and kappa-induced side-force offsets, the
+        combined-slip alpha offset and the sign-dependent curvatures p_Ey3, q_Ez4. With one
+        set on all four wheels a car otherwise drifts (the book tyre at F_z0' = 600 N: F_y = 6.3 N
+        at zero slip) and a left turn is no mirror of a right one."""
+        zero = dict.fromkeys(SIDE_OFFSETS, 0.0)
+        return replace(self, coefficients={**self.coefficients, **zero},
+                       name=f"{self.name}, symmetric")
 
     @classmethod
     def from_mapping(cls, data: Mapping, name: str = "tyre",
