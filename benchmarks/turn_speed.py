@@ -5,7 +5,8 @@ work per phase. The peer in the same run is the connector-tyre turn, which has t
 and suspension but no spinning wheels: the ratio says what the wheels and tyres cost.
 
 The manoeuvre: settle, speed ramp to 11.176 m/s over ``--ramp`` s, ``--hold`` s at speed, then
-a right turn of R = 30 m (4.16 m/s^2) for ``--angle`` deg. The rolling tyre runs with mu = 4.5
+a right turn of R = 30 m (4.16 m/s^2) for 60 deg (the limit on wheels is 80 deg, see
+docs/multibody.md; --quick: 20 deg). The rolling tyre runs with mu = 4.5
 (the thesis's value, so nothing slides) and the rigid kinematics.
 
     python benchmarks/turn_speed.py                 # ramp 5 s, hold 4.5 s, 90 deg
@@ -64,7 +65,7 @@ def main(argv: list[str]) -> None:
         return
     quick = "--quick" in argv
     base = dict(ramp=3.0, hold=0.5, angle=20.0) if quick else dict(ramp=5.0, hold=4.5,
-                                                                   angle=90.0)
+                                                                   angle=60.0)
     rows = []
     for tyre in ("connector", "rolling", "slip"):
         print(f"running the {tyre}-tyre turn ...", flush=True)

@@ -121,7 +121,7 @@ class TurnResult:
     def summary(self) -> dict:
         ds, r, o = self.dataset, self.run, self.options
         t = ds["time"].values
-        i0 = int(np.searchsorted(t, ds.attrs["turn_start_s"] - 1e-9))
+        i0 = min(int(np.searchsorted(t, ds.attrs["turn_start_s"] - 1e-9)), max(len(t) - 1, 0))
         dyn = r.wall_s.get("dynamic_s", float("nan"))
         roll, pitch = np.degrees(ds["roll"].values), np.degrees(ds["pitch"].values)
         dl = ds["spring_dl"].values

@@ -24,7 +24,7 @@ from ..mbd.manoeuvres import Event
 from ..mbd.vehicle import MBDOptions, build_vehicle_mbd
 from ..mbd.wheel_turn import RollingTurn, SlipTurn, SteerTable, WheelTurnRun, \
     run_rolling_turn, run_slip_turn
-from ..mbd.wheels import WheelOptions, contact_history
+from ..mbd.wheels import MAX_YAW, WheelOptions, contact_history
 from ..model.tyre import PACEJKA_205_60R15
 from ..model.vehicle import Vehicle
 from . import bump as _bump
@@ -162,6 +162,10 @@ def _check(options: _turn.TurnOptions) -> None:
     if options.kinematics not in ("thesis", "rigid"):
         raise InputError(f"kinematics must be thesis or rigid, got {options.kinematics!r}",
                          field="kinematics")
+    if options.angle > MAX_YAW:
+        raise InputError(f"a turn on wheels is limited to {np.degrees(MAX_YAW):.0f} deg of "
+                         f"yaw, got {np.degrees(options.angle):.0f} (the wheels' rotation "
+                         "coordinates are singular at 90 deg; docs/multibody.md)", field="angle")
     for name in ("mu", "slip_zone", "turn_step", "ramp_step", "speed", "ramp_time"):
         value = getattr(options, name)
         if not value > 0:

@@ -30,7 +30,8 @@ def register(app: typer.Typer) -> None:
         speed: float = typer.Option(11.176, help="speed (m/s)"),
         radius: float = typer.Option(None, help="turn radius (m); or give --accel"),
         accel: float = typer.Option(None, help="lateral acceleration (m/s^2): R = v^2/a"),
-        angle: float = typer.Option(90.0, help="turn angle (deg)"),
+        angle: float = typer.Option(None, help="turn angle (deg); 90 on connector tyres, 60 "
+                                    "on wheels (at most 80 there)"),
         direction: str = typer.Option("right", help="right or left"),
         kinematics: str = typer.Option("thesis", help="front ground-node speeds: thesis "
                                        "(Eq. 6.7, v_wc = sqrt(R_wc a)) or rigid (v R_wc / R)"),
@@ -61,6 +62,8 @@ def register(app: typer.Typer) -> None:
                                  field="tyre")
             if steer_time is None:
                 steer_time = 0.5 if tyre == "connector" else 1.0
+            if angle is None:
+                angle = 90.0 if tyre == "connector" else 60.0
             if turn_step is None:        # on wheels 0.01 s gives the 0.005 s turn to 3e-5
                 turn_step = 0.005 if tyre == "connector" else 0.01
             if not mu > 0:

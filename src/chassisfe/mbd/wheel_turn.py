@@ -114,7 +114,9 @@ class WheelTurn:
 
     @property
     def turn_duration(self) -> float:
-        return self.steer_time + self.angle * abs(self.radius) / self.speed
+        """Long enough for ``angle`` of yaw: the steer ramp's curvature grows linearly, so it
+        turns the car by (v / R) steer_time / 2."""
+        return 0.5 * self.steer_time + self.angle * abs(self.radius) / self.speed
 
     def rack_at(self, t: float) -> float:
         s = (t - self.turn_start) / self.steer_time if self.steer_time > 0 else float(

@@ -37,6 +37,7 @@ from ..errors import InputError
 from .vehicle import DOF_NAMES, VehicleMBD
 
 UP = np.array([0.0, 0.0, -1.0])              # ground normal (SAE z down)
+MAX_YAW = np.radians(80.0)                   # turn angle limit on wheels (``_frame``)
 
 
 @dataclass(frozen=True)
@@ -74,7 +75,9 @@ def _frame(axis: np.ndarray) -> np.ndarray:
     """Wheel body axes (columns): heading in the ground plane, their normal, the spin axis
     (local z: with Tait-Bryan xyz rotation coordinates the spin is the last angle, so a wheel
     with an axisymmetric inertia spins linearly in its coordinate; Euler parameters made the
-    Newton iteration take twice the iterations, and spin about the middle angle is singular)."""
+    Newton iteration take twice the iterations on a small car and slid the wheels at the switch
+    on the flexible one). The price: the car's yaw is the middle angle, singular at 90 deg, so
+    a turn on wheels is limited to ``MAX_YAW``."""
     heading = np.cross(UP, axis)
     heading /= np.linalg.norm(heading)
     return np.column_stack([heading, np.cross(axis, heading), axis])
