@@ -18,7 +18,6 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..errors import InputError
 from ..fe.connectors import add_connector
 from ..fe.discrete import PointMassBlock
 from ..fe.mesh import MeshOptions, add_members

@@ -9,8 +9,6 @@ import csv
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from ..errors import InputError
 from ..model.frame import Frame, PointMass
 from ..model.materials import IsotropicMaterial, material
