@@ -82,7 +82,6 @@ class WheelTurn:
     turn_step: float = 0.005
     rho_inf: float = 0.8
     wheels: WheelOptions = WheelOptions()
-
     release_time: float = 0.8
     newton_contractivity: float = 0.5
     newton_iterations: int = 8
@@ -102,8 +101,7 @@ class WheelTurn:
 
     def tune_settings(self, ss) -> None:
         """Modified Newton: how slowly it may contract (and for how many iterations) before
-        it builds a new Jacobian, the costly part with a flexible chassis; the loads' Jacobian
-        (the slip tyre's forces) by numerical differentiation."""
+        it builds a new Jacobian, the costly part with a flexible chassis."""
         ss.timeIntegration.newton.modifiedNewtonContractivity = self.newton_contractivity
         ss.timeIntegration.newton.maxModifiedNewtonIterations = self.newton_iterations
 
@@ -124,7 +122,7 @@ class WheelTurn:
         return self.rack_travel * min(1.0, max(0.0, s))
 
     def speed_at(self, t: float) -> float:
-        """Target straight-line speed: a linear ramp from the end of the settle."""
+        """Target straight-line speed: a linear ramp from the end of the release step."""
         return self.speed * min(1.0, max(0.0, (t - self.ramp_start) / self.ramp_time))
 
     def phases(self) -> list[Phase]:
