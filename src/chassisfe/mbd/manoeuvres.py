@@ -29,8 +29,8 @@ import numpy as np
 from .settle import SettleResult, expected_reactions, settle, simulation_settings
 from .vehicle import TABLE_6_2, TABLE_6_3, VehicleMBD
 
-__all__ = ["cam_bump", "StepPolicy", "BumpManoeuvre", "Phase", "Event", "BumpRun", "run_bump",
-           "check_events", "settle", "SettleResult", "expected_reactions",
+__all__ = ["cam_bump", "speed_ramp", "StepPolicy", "BumpManoeuvre", "Phase", "Event",
+           "BumpRun", "run_bump", "check_events", "settle", "SettleResult", "expected_reactions",
            "simulation_settings"]
 
 
@@ -49,6 +49,19 @@ def cam_bump(t, height: float, duration: float):
     rate = height / th * (1 - np.cos(2 * np.pi * s)) * np.where(r <= 1.0, 1.0, -1.0)
     outside = (t < 0) | (t > duration)
     return np.where(outside, 0.0, b), np.where(outside, 0.0, rate)
+
+
+def speed_ramp(t0: float, x0: float, speed: float, ramp_time: float) -> Callable[[float], float]:
+    """Chassis frame x (m) against time for the velocity step (Table 6.2): from ``x0`` at
+    ``t0`` the speed rises linearly to ``speed`` over ``ramp_time``, then holds."""
+    def x(t):
+        s = t - t0
+        if s <= 0:
+            return x0
+        if s <= ramp_time:
+            return x0 + 0.5 * speed / ramp_time * s * s
+        return x0 + 0.5 * speed * ramp_time + speed * (s - ramp_time)
+    return x
 
 
 @dataclass(frozen=True)
@@ -116,17 +129,7 @@ class BumpManoeuvre:
         return self.gravity_time + self.ramp_time + self.hold_time + self.pad
 
     def drive(self, t0: float, x0: float) -> Callable[[float], float]:
-        """Chassis frame x (m) against time: the speed ramps linearly from 0 at ``t0``."""
-        v, tr = self.speed, self.ramp_time
-
-        def x(t):
-            s = t - t0
-            if s <= 0:
-                return x0
-            if s <= tr:
-                return x0 + 0.5 * v / tr * s * s
-            return x0 + 0.5 * v * tr + v * (s - tr)
-        return x
+        return speed_ramp(t0, x0, self.speed, self.ramp_time)
 
     def speed_at(self, t):
         s = np.clip((np.asarray(t, float) - self.gravity_time) / self.ramp_time, 0.0, 1.0)

@@ -32,7 +32,7 @@ from typing import Callable
 
 import numpy as np
 
-from .manoeuvres import Event, Phase, run_phases
+from .manoeuvres import Event, Phase, run_phases, speed_ramp
 from .settle import SettleResult, settle
 from .vehicle import TABLE_6_2, VehicleMBD
 
@@ -73,16 +73,7 @@ class TurnManoeuvre:
         return self.angle * abs(self.radius) / self.speed + 0.5 * self.blend
 
     def drive(self, t0: float, x0: float) -> Callable[[float], float]:
-        v, tr = self.speed, self.ramp_time
-
-        def x(t):
-            s = t - t0
-            if s <= 0:
-                return x0
-            if s <= tr:
-                return x0 + 0.5 * v / tr * s * s
-            return x0 + 0.5 * v * tr + v * (s - tr)
-        return x
+        return speed_ramp(t0, x0, self.speed, self.ramp_time)
 
     def wheel_speed(self, r_wc: float) -> float:
         """Tangential speed of a front ground node on its circle (Eq. 6.7 or the rigid
