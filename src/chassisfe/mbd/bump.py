@@ -142,9 +142,10 @@ class BumpManoeuvre:
         axle_t, h, dur = self.axle_times(wheelbase), self.height, self.bump_duration
 
         def bump(corner, t):
-            if not self.bumped(corner):
+            tau = t - axle_t[corner_axle[corner]]
+            if not 0.0 < tau < dur or not self.bumped(corner):   # flat ground: no cam
                 return 0.0
-            b, _ = cam_bump(t - axle_t[corner_axle[corner]], h, dur)
+            b, _ = cam_bump(tau, h, dur)
             return -float(b)                          # the ground rises: -z (SAE)
         return bump
 

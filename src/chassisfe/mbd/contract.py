@@ -11,6 +11,7 @@ import numpy as np
 import xarray as xr
 
 from .history import Recorder
+from .newton_matrix import RENEWAL_COST
 from .settle import SettleResult, simulation_settings
 from .vehicle import VehicleMBD
 
@@ -20,13 +21,15 @@ class SolverSettings:
     """Newton and integrator settings of a manoeuvre: generalized-alpha spectral radius
     ``rho_inf``; modified Newton's contractivity and iterations before a new Jacobian (None:
     exudyn's defaults); ``loads_jacobian``: differentiate the user loads (the slip tyre);
-    ``newton_tolerance``: Newton's relative residual tolerance."""
+    ``newton_tolerance``: Newton's relative residual tolerance; ``renewal_cost``: a new
+    Newton matrix's price in iterations for the rent-or-buy renewal (mbd/newton_matrix.py)."""
 
     rho_inf: float = 0.8
     newton_contractivity: float | None = None
     newton_iterations: int | None = None
     loads_jacobian: bool = False
     newton_tolerance: float | None = None        # relative; None: settle.simulation_settings's
+    renewal_cost: float | None = RENEWAL_COST    # iterations; None: exudyn's triggers only
 
     def exudyn_settings(self):
         ss = simulation_settings(rho_inf=self.rho_inf)

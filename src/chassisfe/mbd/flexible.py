@@ -27,6 +27,7 @@ from ..fe.dofs import DOFS_PER_NODE
 from ..fe.model import FEModel
 from .condensed import CondensedModel, condense_rotations
 from .modes import ModeBasis, craig_bampton_modes, free_free_modes
+from .ffrf_terms import FFRFInertia
 
 GRAVITY_SAE = (0.0, 0.0, 9.81)   # m/s^2, z down (SAE J670); the thesis used 9810 mm/s^2
 
@@ -110,6 +111,7 @@ class FlexibleChassis:
     rigid_node: int
     modal_node: int
     gravity_load: int | None
+    inertia: FFRFInertia | None = None     # the inertia user functions (None: exudyn's own)
     _markers: dict = field(default_factory=dict)
 
     def mesh_node(self, name: str) -> int:
@@ -175,12 +177,15 @@ class FlexibleChassis:
 def add_flexible_chassis(mbs, reduction: ChassisReduction, gravity=GRAVITY_SAE,
                          position=(0.0, 0.0, 0.0), velocity=(0.0, 0.0, 0.0),
                          mass_damping: float = 0.0, stiffness_damping: float = 0.0,
-                         name: str = "chassis") -> FlexibleChassis:
+                         name: str = "chassis", exudyn_inertia: bool = False
+                         ) -> FlexibleChassis:
     """Add the chassis to ``mbs`` as an ``ObjectFFRFreducedOrder`` with gravity.
 
     The body frame coincides with the FE axes, shifted by ``position`` (the mesh reference
     positions are the FE node coordinates). Rayleigh damping D = a M_red + b K_red acts on the
     modal coordinates only (exudyn's ``massProportionalDamping``/``stiffnessProportionalDamping``).
+    The inertia terms are ``mbd.ffrf_terms.FFRFInertia`` (the same equations, ~20x cheaper)
+    unless ``exudyn_inertia`` asks for exudyn's own.
     """
     from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
 
@@ -198,5 +203,13 @@ def add_flexible_chassis(mbs, reduction: ChassisReduction, gravity=GRAVITY_SAE,
         mbs, positionRef=list(map(float, position)), initialVelocity=list(map(float, velocity)),
         massProportionalDamping=mass_damping, stiffnessProportionalDamping=stiffness_damping,
         gravity=list(map(float, gravity)), name=name)
-    return FlexibleChassis(mbs, reduction, added["oFFRFreducedOrder"], added["nRigidBody"],
-                           added["nGenericODE2"], added["loadGravity"])
+    body = added["oFFRFreducedOrder"]
+    inertia = None
+    if not exudyn_inertia:
+        p_ref = mbs.GetNodeParameter(added["nRigidBody"], "referenceCoordinates")[3:7]
+        inertia = FFRFInertia(cms, cms.dampingMatrixReduced, p_ref)
+        mbs.SetObjectParameter(body, "computeFFRFterms", False)
+        mbs.SetObjectParameter(body, "forceUserFunction", inertia.force)
+        mbs.SetObjectParameter(body, "massMatrixUserFunction", inertia.mass_matrix)
+    return FlexibleChassis(mbs, reduction, body, added["nRigidBody"],
+                           added["nGenericODE2"], added["loadGravity"], inertia)

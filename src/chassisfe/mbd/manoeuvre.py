@@ -30,8 +30,10 @@ from typing import Callable
 import numpy as np
 
 from ..errors import UserFunctionError
+from ..fe.solvers import one_blas_thread
 from .contract import Event, Manoeuvre, Phase, RunRecord, SolverSettings, Variable
 from .history import attach_recorder
+from .newton_matrix import NewtonMatrixRenewal
 from .records import history_dataset, peak_pickup_loads, spring_and_tyre_events
 from .settle import settle
 from .vehicle import VehicleMBD
@@ -64,14 +66,20 @@ def run_manoeuvre(vm: VehicleMBD, manoeuvre: Manoeuvre, nodes=(),
     return record
 
 
+@one_blas_thread     # the chassis's inertia user functions: BLAS-2 products of ~130 columns
 def _run_phases(vm: VehicleMBD, manoeuvre: Manoeuvre, record: RunRecord, progress) -> None:
     import exudyn as exu
 
     phases, rec = record.phases, record.recorder
     t_total = phases[-1].t1
     state = {"phase": phases[0].name, "wall": 0.0}
+    solver = exu.MainSolverImplicitSecondOrder()
+    renew = (NewtonMatrixRenewal(solver, manoeuvre.solver.renewal_cost)
+             if manoeuvre.solver.renewal_cost is not None else None)
 
     def pre_step(mbs, t):
+        if renew is not None:
+            renew()
         if progress is not None and time.perf_counter() - state["wall"] > 0.1:
             state["wall"] = time.perf_counter()
             progress(float(t), t_total, state["phase"])
@@ -83,7 +91,6 @@ def _run_phases(vm: VehicleMBD, manoeuvre: Manoeuvre, record: RunRecord, progres
     ss.timeIntegration.numberOfSteps = max(1, int(round((t_total - phases[0].t0)
                                                         / phases[0].step)))
     ss.solution.sensors.writePeriod = 1e-12        # every step
-    solver = exu.MainSolverImplicitSecondOrder()
     t0_dyn = time.perf_counter()
     try:
         solver.InitializeSolver(vm.mbs, ss)
