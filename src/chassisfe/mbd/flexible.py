@@ -36,8 +36,9 @@ GRAVITY_SAE = (0.0, 0.0, 9.81)   # m/s^2, z down (SAE J670); the thesis used 981
 class ChassisReduction:
     """What the multibody chassis is built from: condensed matrices, mode basis, node graph.
 
-    ``adjacency`` (n, n) boolean: kept nodes sharing an element (from the FE stiffness pattern),
-    used to find nearby nodes for rigid markers; ``interfaces`` the pickup sets by node name.
+    ``adjacency`` (n, n) boolean: the mesh graph (``mesh_graph``: a node's nearest
+    neighbour in each direction), used to find nearby nodes for rigid markers;
+    ``interfaces`` the pickup sets by node name.
     """
 
     condensed: CondensedModel
@@ -69,11 +70,21 @@ def reduce_chassis(model: FEModel, interfaces: Sequence[Sequence[str]] | None = 
         basis = craig_bampton_modes(cm, nodes, n_modes, cutoff_hz=cutoff_hz)
     else:
         basis = free_free_modes(cm, n_modes)
-    return ChassisReduction(cm, basis, _node_adjacency(model, cm), sets)
+    return ChassisReduction(cm, basis, mesh_graph(model, cm), sets)
 
 
-def _node_adjacency(model: FEModel, cm: CondensedModel) -> sp.csr_matrix:
-    """Kept nodes coupled by an element: the node-level pattern of the 6-DOF stiffness."""
+SAME_DIRECTION = 0.999           # cos of the angle within which two neighbours line up
+
+
+def mesh_graph(model: FEModel, cm: CondensedModel) -> sp.csr_matrix:
+    """The mesh graph of the kept nodes: A[i, c] when i is c's nearest neighbour in its
+    direction. Neighbours are nodes coupled by an element (the FE stiffness pattern); of
+    those on one line from c (a quadratic beam's mid and far nodes) only the nearest is kept,
+    so a rigid marker over one ring spans half an element, not a whole one: on the example
+    the rigid markers' 121 nodes became 71 (each node costs every Newton iteration a product
+    with its mode-basis rows), and the car's linearised frequencies on its suspension stayed
+    within 0.21 % of the FE twin, whose connectors sit on the nodes (0.22 % over a whole
+    element; docs/multibody.md)."""
     K = model.stiffness().tocoo()
     a, b = K.row // DOFS_PER_NODE, K.col // DOFS_PER_NODE
     where = np.full(model.n_nodes, -1)
@@ -81,13 +92,26 @@ def _node_adjacency(model: FEModel, cm: CondensedModel) -> sp.csr_matrix:
     a, b = where[a], where[b]
     ok = (a >= 0) & (b >= 0) & (a != b) & (K.data != 0)
     n = cm.n_nodes
-    A = sp.csr_matrix((np.ones(ok.sum(), dtype=bool), (a[ok], b[ok])), shape=(n, n))
-    return (A + A.T).astype(bool).tocsr()
+    coupled = sp.csr_matrix((np.ones(ok.sum(), dtype=bool), (a[ok], b[ok])), shape=(n, n))
+    coupled = (coupled + coupled.T).astype(bool).tocsr()
+    rows, cols = [], []
+    for c in range(n):
+        near = coupled.indices[coupled.indptr[c]:coupled.indptr[c + 1]]
+        d = cm.xyz[near] - cm.xyz[c]
+        length = np.linalg.norm(d, axis=1)
+        u = d / length[:, None]
+        kept: list[int] = []
+        for k in np.argsort(length, kind="stable"):
+            if all(u[k] @ u[j] < SAME_DIRECTION for j in kept):
+                kept.append(k)
+        rows.extend(near[kept])
+        cols.extend([c] * len(kept))
+    return sp.csr_matrix((np.ones(len(rows), dtype=bool), (rows, cols)), shape=(n, n))
 
 
 def nearby_mesh_nodes(adjacency, centre: int, rings: int = 1) -> np.ndarray:
-    """Mesh node ``centre`` and the nodes at most ``rings`` elements away (breadth-first on
-    the element adjacency)."""
+    """Mesh node ``centre`` and the nodes at most ``rings`` steps away on the mesh graph
+    (breadth-first; a step is to the nearest node in a direction)."""
     seen = np.zeros(adjacency.shape[0], dtype=bool)
     seen[centre] = True
     front = seen.copy()
@@ -129,10 +153,11 @@ class FlexibleChassis:
         return self._markers[key]
 
     def rigid_marker(self, name: str, rings: int = 1):
-        """``MarkerSuperElementRigid`` at a named node, carried by the node and its mesh
-        neighbours up to ``rings`` elements away (equal weights; the offset puts the marker
-        point back on the named node). Refused if those nodes are collinear (exudyn cannot
-        define a rotation from them); raise ``rings`` or use a node at a joint of members."""
+        """``MarkerSuperElementRigid`` at a named node, carried by the node and its
+        neighbours up to ``rings`` steps away on the mesh graph (equal weights; the offset
+        puts the marker point back on the named node). Refused if those nodes are collinear
+        (exudyn cannot define a rotation from them); raise ``rings`` or use a node at a joint
+        of members."""
         import exudyn.itemInterface as eii
 
         key = ("rigid", name, int(rings))
