@@ -4,12 +4,14 @@ exudyn's ``ObjectFFRFreducedOrder`` computes its mass matrix and quadratic veloc
 (exudyn theory manual, ObjectFFRFreducedOrder; Zwoelfer & Gerstmayr, "The nodal-based
 floating frame of reference formulation with modal reduction", Acta Mech. 232, 2021) from
 the nine inertia invariants in element-by-element loops, and forms the Kronecker products
-zeta (x) I (3m x 3) and I (x) omega (m x 3m) densely at every call: with the chassis's
-~130 columns this is ~1.5 ms of every Newton iteration, half the run. The same terms here,
-with the invariants reshaped once so that every product with the modal coordinates zeta is
-a matrix-vector product (the largest, the quadratic invariant mPsiTildePsiTilde, 9 m^2
-flops, once per call), are ~20x cheaper. Nothing is neglected: all nine invariants enter,
-and tests/test_ffrf_terms.py checks mass matrix and forces against exudyn's own to 1e-12.
+zeta (x) I (3m x 3) and I (x) omega (m x 3m) densely at every call: with the chassis's ~130
+columns that was half of every Newton iteration of the bump (perf: 35 % of the process).
+The same terms here, with the invariants reshaped once so that every product with the modal
+coordinates zeta is a matrix-vector product (the largest, with the quadratic invariant
+mPsiTildePsiTilde, 9 m^2 flops once per state), take ~0.15 ms for the mass matrix and the
+forces together; the bump's dynamic part fell from 8.3 to 6.6 s with the same Newton
+iterations. Nothing is neglected: all nine invariants enter, and tests/test_ffrf_terms.py
+checks mass matrix and forces against exudyn's own to 1e-12 (measured 1e-16).
 
 Notation (exudyn's): q = [R (3), p (4 Euler parameters), zeta (m)], A(p) the frame rotation,
 G(p) the local G-matrix (omega_local = G p_t; for Euler parameters G_t p_t = 0), m the mass,
@@ -24,7 +26,7 @@ import numpy as np
 
 
 def _cross(a, b) -> np.ndarray:
-    """a x b of two 3-vectors (np.cross costs ~20x more on vectors this small)."""
+    """a x b of two 3-vectors (1 us; np.cross takes 16 us on vectors this small)."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
                      a[0] * b[1] - a[1] * b[0]])
 
@@ -77,7 +79,7 @@ class FFRFInertia:
     def _rotation(self, q) -> tuple[np.ndarray, np.ndarray]:
         """A(p) and the local G(p) of the Euler parameters p = p_ref + q[3:7]
         (omega_local = G p_t)."""
-        e0, e1, e2, e3 = (q[3:7] + self.p0).tolist()       # floats: 3x faster than numpy's
+        e0, e1, e2, e3 = (q[3:7] + self.p0).tolist()       # Python floats: cheap arithmetic
         A = np.array([
             [1 - 2 * (e2 * e2 + e3 * e3), 2 * (e1 * e2 - e0 * e3), 2 * (e1 * e3 + e0 * e2)],
             [2 * (e1 * e2 + e0 * e3), 1 - 2 * (e1 * e1 + e3 * e3), 2 * (e2 * e3 - e0 * e1)],

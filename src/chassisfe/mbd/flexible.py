@@ -209,7 +209,7 @@ def add_flexible_chassis(mbs, reduction: ChassisReduction, gravity=GRAVITY_SAE,
     The body frame coincides with the FE axes, shifted by ``position`` (the mesh reference
     positions are the FE node coordinates). Rayleigh damping D = a M_red + b K_red acts on the
     modal coordinates only (exudyn's ``massProportionalDamping``/``stiffnessProportionalDamping``).
-    The inertia terms are ``mbd.ffrf_terms.FFRFInertia`` (the same equations, ~20x cheaper)
+    The inertia terms are ``mbd.ffrf_terms.FFRFInertia`` (the same equations, as BLAS products)
     unless ``exudyn_inertia`` asks for exudyn's own.
     """
     from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
