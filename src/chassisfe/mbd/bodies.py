@@ -103,8 +103,10 @@ class Layout:
         return self.alias.get(node, node)
 
     def pickups(self) -> tuple[str, ...]:
-        """Chassis nodes a connector acts on (the pickups), in connector order."""
-        return self.chassis_nodes
+        """The chassis nodes connectors act on, in connector order: each pickup by the node
+        its markers sit on (``anchor``: an off-frame pickup by its frame node, where the
+        records and load cases carry its force and moment), each once."""
+        return tuple(dict.fromkeys(self.anchor(n) for n in self.chassis_nodes))
 
 
 def vehicle_parts(vm: VehicleModel) -> list[Parts]:

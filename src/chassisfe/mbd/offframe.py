@@ -12,13 +12,19 @@ local bending of the tube between its nodes under the pickup is left out.
 
 from __future__ import annotations
 
+from typing import Callable
+
+import numpy as np
+
 from ..model.suspension import Suspension
 from .bodies import Layout
 
 
-def anchor_off_frame_pickups(layout: Layout, suspension: Suspension) -> dict[str, str]:
-    """Anchor each off-frame pickup a connector names to its frame node (module doc); returns
-    pickup -> frame node."""
+def anchor_off_frame_pickups(layout: Layout, suspension: Suspension,
+                             frame_xyz: Callable[[str], np.ndarray]) -> dict[str, str]:
+    """Anchor each off-frame pickup a connector names to its frame node (module doc); the
+    frame node joins the layout (owner and position, ``frame_xyz(name)``), since the
+    connector's markers and records name it; returns pickup -> frame node."""
     out = {}
     for corner in suspension.corners:
         for name, (_, how) in corner.off_frame_points().items():
@@ -26,6 +32,8 @@ def anchor_off_frame_pickups(layout: Layout, suspension: Suspension) -> dict[str
                 continue
             node = how.node if how.kind == "bracket" else (how.a if how.xi <= 0.5 else how.b)
             layout.alias[name] = node
+            layout.owner.setdefault(node, layout.owner[name])
+            layout.xyz.setdefault(node, np.asarray(frame_xyz(node), dtype=float))
             out[name] = node
     for key, target in layout.alias.items():    # connector nodes merged into such a pickup
         if target in out:

@@ -37,7 +37,7 @@ def history_dataset(vm: VehicleMBD, record: RunRecord) -> xr.Dataset:
 
     L0 = np.array([vm.spring(c).connector.initial_length for c in corners])
     forces = pickup_forces(rec) if n else {}
-    pickups = list(vm.layout.chassis_nodes)
+    pickups = list(vm.layout.pickups())
     pf = (np.stack([forces.get(p, np.zeros((n, 3))) for p in pickups], axis=1) if n else
           np.zeros((0, len(pickups), 3)))
     moments = pickup_moments(rec) if n else {}
@@ -127,6 +127,10 @@ def history_dataset(vm: VehicleMBD, record: RunRecord) -> xr.Dataset:
         "wheelbase_m": vm.fe.suspension.wheelbase(), "gravity_step_s": m.gravity_time,
         "completed": int(record.completed), "stop": record.stop,
         "rigid_pickups": " ".join(p for p in pickups if p in rec.rigid_pickups),
+        # off-frame pickups are recorded at the frame node they are anchored to
+        "anchored_pickups": "; ".join(f"{n} -> {vm.layout.anchor(n)}"
+                                      for n in vm.layout.chassis_nodes
+                                      if vm.layout.anchor(n) != n),
     })
     ds.attrs.update(m.attributes(record))
     return ds

@@ -164,7 +164,7 @@ def interface_nodes(layout: Layout, occupants: Occupants, options: MBDOptions) -
     if choice not in OCCUPANT_INTERFACES:
         raise InputError(f"occupant_interface must be one of {', '.join(OCCUPANT_INTERFACES)}, "
                          f"got {choice!r}", field="occupant_interface")
-    pickups = layout.chassis_nodes if options.all_pickups else constrained_pickups(layout)
+    pickups = layout.pickups() if options.all_pickups else constrained_pickups(layout)
     extra = occupant_interface_nodes(occupants, coupling=choice == "nodes",
                                      mounts=options.all_pickups)
     return tuple(dict.fromkeys(tuple(pickups) + extra))
@@ -197,7 +197,9 @@ def build_vehicle_mbd(source: Vehicle | VehicleModel, options: MBDOptions = MBDO
     if bool(fe.occupants) != bool(options.occupants and len(vehicle.occupants)):
         raise ValueError("the FE vehicle model's occupants differ from MBDOptions.occupants")
     layout = suspension_layout(fe)
-    anchor_off_frame_pickups(layout, fe.suspension)   # tied pickups: on their frame node
+    frame = fe.bare_chassis.model
+    anchor_off_frame_pickups(layout, fe.suspension,    # tied pickups: on their frame node
+                             lambda n: frame.xyz[frame.node(n)])
     if options.suspension_mass_scale != 1.0:
         k = float(options.suspension_mass_scale)
         layout.bodies = {n: replace(b, mass=b.mass * k, inertia=b.inertia * k)
