@@ -53,8 +53,11 @@ class ManoeuvreEntry:
 
 
 def _turn_options(**overrides):
-    """A short connector turn: 30 m radius at 11.2 m/s (thesis 6.2.1), a 2 s ramp."""
-    base = dict(tyre="connector", ramp_time=2.0, hold_time=0.5)
+    """A short connector turn: 30 m radius at 11.2 m/s (thesis 6.2.1), a 2 s ramp, the rigid
+    kinematics (one yaw rate: the thesis's Eq. 6.7 pulls the front track apart over a turn,
+    21 mm in 20 deg on examples/pushrod_arb, whose springs then sit on their stops at up to
+    53 kN: loads of the kinematics, not of the car; docs/own-car.md)."""
+    base = dict(tyre="connector", ramp_time=2.0, hold_time=0.5, kinematics="rigid")
     return turn.TurnOptions(**{**base, **overrides})
 
 
