@@ -13,6 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from chassis_balance import force_imbalance
+
 from chassisfe.analyses.bump import BumpOptions, run
 from chassisfe.analyses.distill import TOLERANCE, distill
 from chassisfe.analyses.loads import make_tasks, run_batch
@@ -61,10 +63,7 @@ def test_recorded_loads_balance_the_chassis(bump):
     loads and the drive force (DRIVE_SIGN) are right."""
     result, _ = bump
     ds, vm = result.dataset, result.vehicle_mbd
-    m = vm.chassis_mass
-    total = (ds["pickup_force"].values.sum(1) + ds["occupant_load"].values[:, :, :3].sum(1)
-             + m * np.asarray(vm.options.gravity) - m * ds["chassis_a"].values)
-    total[:, 0] += ds["drive_force"].values
+    total = force_imbalance(ds, vm)
     largest = np.abs(ds["pickup_force"].values).max()
     assert np.abs(total).max() < 1e-5 * largest
     # the new channels are there, with units

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from chassis_balance import force_imbalance
 
 from chassisfe.analyses.bump import BumpOptions, run
 from chassisfe.io.vehicle_folder import load_vehicle
@@ -57,10 +58,7 @@ def test_recorded_loads_balance_the_own_cars_chassis(bump):
     chassis its m a at every sample (as tests/test_distill.py on the main example); without
     the anchored pickups' loads the rockers' share would be missing."""
     ds, vm = bump.dataset, bump.vehicle_mbd
-    m = vm.chassis_mass
-    total = (ds["pickup_force"].values.sum(1) + ds["occupant_load"].values[:, :, :3].sum(1)
-             + m * np.asarray(vm.options.gravity) - m * ds["chassis_a"].values)
-    total[:, 0] += ds["drive_force"].values
+    total = force_imbalance(ds, vm)
     largest = np.abs(ds["pickup_force"].values).max()
     # the bump's Newton tolerance of 1e-5 leaves 3e-5 on the main example
     assert np.abs(total).max() < 1e-4 * largest
