@@ -99,10 +99,11 @@ def mesh_graph(model: FEModel, cm: CondensedModel) -> sp.csr_matrix:
         near = coupled.indices[coupled.indptr[c]:coupled.indptr[c + 1]]
         d = cm.xyz[near] - cm.xyz[c]
         length = np.linalg.norm(d, axis=1)
-        u = d / length[:, None]
+        u = d / np.maximum(length, 1e-300)[:, None]
         kept: list[int] = []
         for k in np.argsort(length, kind="stable"):
-            if all(u[k] @ u[j] < SAME_DIRECTION for j in kept):
+            # a coincident node (a tie) has no direction: always a neighbour
+            if length[k] == 0.0 or all(u[k] @ u[j] < SAME_DIRECTION for j in kept):
                 kept.append(k)
         rows.extend(near[kept])
         cols.extend([c] * len(kept))
