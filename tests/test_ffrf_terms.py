@@ -106,6 +106,17 @@ def test_renewal_price_doubles_where_renewing_does_not_pay():
     assert list(gaps[:4]) == [22, 42, 82, 162] and set(gaps[4:]) == {162}
 
 
+def test_renewal_starts_afresh_when_a_phase_restarts_the_counts():
+    """exudyn resets its iteration and matrix counts with each phase's SolveSteps (which
+    begins with a new matrix): the rent must not carry over, nor go negative."""
+    s = _FakeSolver()
+    rule = NewtonMatrixRenewal(s, 25)
+    assert s.run(rule, [3] * 10) == []          # rent 18 of 25
+    s.it.newtonJacobiCount, s.it.newtonStepsCount = 1, 0    # the next phase: counts reset
+    assert s.run(rule, [3] * 12) == []          # rent from the new phase's steps only: 20
+    assert s.run(rule, [3] * 3) == [1]          # 26 > 25 after 13 steps of the new phase
+
+
 def test_renewal_refuses_a_price_that_is_not_positive():
     with pytest.raises(ValueError, match="> 0 iterations"):
         NewtonMatrixRenewal(_FakeSolver(), 0)

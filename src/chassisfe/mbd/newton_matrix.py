@@ -51,7 +51,9 @@ class NewtonMatrixRenewal:
         jacobians, iterations = int(it.newtonJacobiCount), int(it.newtonStepsCount)
         last_step = iterations - self._iterations        # the step just finished
         self._iterations = iterations
-        if jacobians != self._jacobians:                 # a new matrix (ours or exudyn's)
+        # a new matrix (ours or exudyn's); exudyn restarts both counts with every phase's
+        # SolveSteps, which always begins with a new matrix
+        if jacobians != self._jacobians or last_step < 0:
             self._jacobians, self._after, self._rent = jacobians, [], 0
             self._ours, self._requested = self._requested, False
             return
