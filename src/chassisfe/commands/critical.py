@@ -23,6 +23,13 @@ G = 9.80665
 OPTION_NAMES = {"ramp_time": "--ramp", "hold_time": "--hold", "n_modes": "--modes",
                 "decel": "--decel-g", "max_torque": "--max-torque"}
 VEHICLE = typer.Argument(..., help="vehicle folder (vehicle.yaml, suspension.yaml, tyres)")
+# the options every critical manoeuvre shares (one declaration each, used as defaults)
+VARIANT = typer.Option("base", help="chassis variant")
+MODES = typer.Option(20, help="fixed-interface chassis modes")
+ORDER = typer.Option(2, help="chassis beam order: 1 or 2")
+ELEMENTS = typer.Option(4, help="chassis elements per member")
+NO_OCCUPANTS = typer.Option(False, "--no-occupants", help="leave the driver and engine out")
+DIRECTION = typer.Option("right", help="right or left")
 
 
 def _mesh(order: int, elements: int) -> MeshOptions:
@@ -72,7 +79,7 @@ def register(app: typer.Typer) -> None:
     def braking(
         example: Path = VEHICLE,
         out: Path = typer.Option(Path("out/braking"), "--out", help="output folder"),
-        variant: str = typer.Option("base", help="chassis variant"),
+        variant: str = VARIANT,
         speed: float = typer.Option(10.0, help="speed before braking (m/s)"),
         decel_g: float = typer.Option(1.0, "--decel-g", help="target deceleration (g)"),
         bias: float = typer.Option(0.6, help="front share of the brake torque"),
@@ -80,11 +87,10 @@ def register(app: typer.Typer) -> None:
                                         "(m/s, >= 1)"),
         ramp: float = typer.Option(2.0, help="time to reach the speed (s)"),
         hold: float = typer.Option(0.3, help="time at speed before braking (s)"),
-        modes: int = typer.Option(20, help="fixed-interface chassis modes"),
-        order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
-        elements: int = typer.Option(4, help="chassis elements per member"),
-        no_occupants: bool = typer.Option(False, "--no-occupants", help="leave the driver "
-                                          "and engine out"),
+        modes: int = MODES,
+        order: int = ORDER,
+        elements: int = ELEMENTS,
+        no_occupants: bool = NO_OCCUPANTS,
     ):
         """Straight-line braking on the slip tyre: speed ramp by the rear drive, then brake
         torque on all four wheels (reacted on the uprights) at a target deceleration with a
@@ -99,18 +105,17 @@ def register(app: typer.Typer) -> None:
     def launch(
         example: Path = VEHICLE,
         out: Path = typer.Option(Path("out/launch"), "--out", help="output folder"),
-        variant: str = typer.Option("base", help="chassis variant"),
+        variant: str = VARIANT,
         speed: float = typer.Option(3.0, help="speed where the launch starts (m/s)"),
         time: float = typer.Option(1.5, "--time", help="launch time (s)"),
         max_torque: float = typer.Option(1500.0, "--max-torque", help="drive torque limit "
                                          "at the rear wheels (N m)"),
         ramp: float = typer.Option(1.0, help="time to reach the start speed (s)"),
         hold: float = typer.Option(0.3, help="time at the start speed (s)"),
-        modes: int = typer.Option(20, help="fixed-interface chassis modes"),
-        order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
-        elements: int = typer.Option(4, help="chassis elements per member"),
-        no_occupants: bool = typer.Option(False, "--no-occupants", help="leave the driver "
-                                          "and engine out"),
+        modes: int = MODES,
+        order: int = ORDER,
+        elements: int = ELEMENTS,
+        no_occupants: bool = NO_OCCUPANTS,
     ):
         """The launch at the rear tyres' traction limit: a slip-ratio controller holds the
         rear slip at the Magic Formula's peak. Events: front wheel lift, torque limit."""
@@ -138,19 +143,18 @@ def register(app: typer.Typer) -> None:
     def skidpad(
         example: Path = VEHICLE,
         out: Path = typer.Option(Path("out/skidpad"), "--out", help="output folder"),
-        variant: str = typer.Option("base", help="chassis variant"),
+        variant: str = VARIANT,
         radius: float = typer.Option(9.125, help="path radius (m; FSAE centre line 9.125)"),
-        direction: str = typer.Option("right", help="right or left"),
+        direction: str = DIRECTION,
         speed: float = typer.Option(None, help="speed (m/s); default sqrt(margin mu_y g R)"),
         margin: float = typer.Option(0.9, help="fraction of the tyres' mu_y g"),
         angle: float = typer.Option(70.0, help="yaw in the turn (deg, at most 80)"),
         ramp: float = typer.Option(2.0, help="time to reach the speed (s)"),
         hold: float = typer.Option(0.3, help="time at speed before steering (s)"),
-        modes: int = typer.Option(20, help="fixed-interface chassis modes"),
-        order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
-        elements: int = typer.Option(4, help="chassis elements per member"),
-        no_occupants: bool = typer.Option(False, "--no-occupants", help="leave the driver "
-                                          "and engine out"),
+        modes: int = MODES,
+        order: int = ORDER,
+        elements: int = ELEMENTS,
+        no_occupants: bool = NO_OCCUPANTS,
     ):
         """The skidpad: steady turn at the radius near the tyres' limit, the rack steered by a
         yaw-rate controller (path radius held), the speed by the rear drive."""
@@ -162,9 +166,9 @@ def register(app: typer.Typer) -> None:
     def turn_braking(
         example: Path = VEHICLE,
         out: Path = typer.Option(Path("out/turn-braking"), "--out", help="output folder"),
-        variant: str = typer.Option("base", help="chassis variant"),
+        variant: str = VARIANT,
         radius: float = typer.Option(9.125, help="path radius (m)"),
-        direction: str = typer.Option("right", help="right or left"),
+        direction: str = DIRECTION,
         speed: float = typer.Option(None, help="speed (m/s); default sqrt(margin mu_y g R)"),
         margin: float = typer.Option(0.8, help="fraction of the tyres' mu_y g"),
         decel_g: float = typer.Option(0.5, "--decel-g", help="target deceleration (g)"),
@@ -174,11 +178,10 @@ def register(app: typer.Typer) -> None:
         brake_time: float = typer.Option(0.4, "--brake-time", help="braking time (s)"),
         ramp: float = typer.Option(2.0, help="time to reach the speed (s)"),
         hold: float = typer.Option(0.3, help="time at speed before steering (s)"),
-        modes: int = typer.Option(20, help="fixed-interface chassis modes"),
-        order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
-        elements: int = typer.Option(4, help="chassis elements per member"),
-        no_occupants: bool = typer.Option(False, "--no-occupants", help="leave the driver "
-                                          "and engine out"),
+        modes: int = MODES,
+        order: int = ORDER,
+        elements: int = ELEMENTS,
+        no_occupants: bool = NO_OCCUPANTS,
     ):
         """Braking in a turn: the skidpad state, then braking at a target deceleration while
         the steering controller holds the radius. Events: combined slip, wheel lock, lift."""
