@@ -10,6 +10,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import scipy.sparse as sp
+from sensitivities import RESPONSES, central_differences
 
 from chassisfe.analyses import sizing_panels as panels
 from chassisfe.analyses.discrete import DiscreteDesigns, layup_ok, round_up
@@ -275,18 +276,14 @@ def test_panel_sensitivities_match_central_differences():
     ev = model.evaluate(x)
     worst = 0.0
     for j in list(range(model.n_tube_x, model.n_tube_x + 4)) + [len(x) - 1]:
-        h = 1e-3 * x[j]
-        up, down = x.copy(), x.copy()
-        up[j] += h
-        down[j] -= h
-        e1, e2 = model.evaluate(up, False), model.evaluate(down, False)
-        for name in ("mass", "twist", "frequency", "ks"):
-            fd = (getattr(e1, name) - getattr(e2, name)) / (2 * h)
+        fds = central_differences(model, x, j, 1e-3 * x[j])
+        for name in RESPONSES:
+            fd = fds[name]
             an = getattr(ev, "d" + name)[j]
             err = abs(an - fd) / max(abs(fd), 1e-12 * abs(getattr(ev, name)) / x[j])
             worst = max(worst, err)
             assert err < 1e-4, (j, name, an, fd)
-        fd_bays = (e1.bays - e2.bays) / (2 * h)
+        fd_bays = fds["bays"]
         assert np.allclose(ev.dbays[:, j], fd_bays, rtol=1e-4, atol=1e-4 * np.abs(fd_bays).max())
     assert worst < 1e-4
     # the layup-rule constraints' rows are their exact (linear) gradients

@@ -1,20 +1,12 @@
 """``chassisfe new``: a starting vehicle folder from a frame and a hardpoint table."""
 
 import numpy as np
-from typer.testing import CliRunner
+from cli_runner import run_cli as _run
 
-from chassisfe.cli import app
 from chassisfe.io.vehicle_folder import load_vehicle
 from paths import EXAMPLE, ROOT
 
 CAR = ROOT / "examples" / "pushrod_arb"
-runner = CliRunner()
-
-
-def _run(args, code=0):
-    result = runner.invoke(app, args)
-    assert result.exit_code == code, result.output
-    return result
 
 
 def test_new_folder_from_node_line_files_loads_and_checks(tmp_path):

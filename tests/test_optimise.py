@@ -9,6 +9,7 @@ import json
 import numpy as np
 import pytest
 from typer.testing import CliRunner
+from sensitivities import RESPONSES, central_differences
 
 from chassisfe.analyses import modal, strength, twist
 from chassisfe.analyses.optimise import minimise
@@ -63,16 +64,12 @@ def test_sensitivities_match_central_differences(sizing):
     ev = sizing.evaluate(x)
     # an OD and a wall of a ruled hoop, a bracing, a side-impact and an unregulated group
     for j in (0, 1, 8, 15, 28, 41):
-        h = 1e-4 * x[j]
-        xp, xm = x.copy(), x.copy()
-        xp[j] += h
-        xm[j] -= h
-        ep, em = sizing.evaluate(xp, False), sizing.evaluate(xm, False)
-        for name in ("mass", "twist", "frequency", "ks"):
-            fd = (getattr(ep, name) - getattr(em, name)) / (2 * h)
+        fds = central_differences(sizing, x, j, 1e-4 * x[j])
+        for name in RESPONSES:
+            fd = fds[name]
             an = getattr(ev, "d" + name)[j]
             assert abs(an - fd) <= 1e-4 * abs(fd), (j, name, an, fd)
-        fd = (ep.bays - em.bays) / (2 * h)
+        fd = fds["bays"]
         assert np.abs(ev.dbays[:, j] - fd).max() <= 1e-4 * np.abs(fd).max(), j
 
 

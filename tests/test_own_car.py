@@ -7,10 +7,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import yaml
-from typer.testing import CliRunner
+from cli_runner import run_cli as _run
 
 from chassisfe.analyses import twist
-from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.hardpoint_table import read_hardpoint_table
@@ -21,13 +20,6 @@ from paths import DATA, EXAMPLE
 
 BOX = DATA / "box_vehicle"
 NODES, LINES = str(BOX / "nodes.inp"), str(BOX / "lines.inp")
-runner = CliRunner()
-
-
-def _run(args, code=0):
-    result = runner.invoke(app, args)
-    assert result.exit_code == code, result.output
-    return result
 
 
 def _summary(folder):

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from beam_statics import clamped_section_forces
+
 from chassisfe.analyses import strength, twist
 from chassisfe.cli import app
-from chassisfe.fe.beam import BeamBlock
-from chassisfe.fe.beam_forces import section_forces, tube_stresses
-from chassisfe.fe.mesh import MeshOptions, frame_model
-from chassisfe.fe.solvers import solve_static
+from chassisfe.fe.beam_forces import tube_stresses
+from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle
 from chassisfe.model.frame import Frame, Member
 from chassisfe.model.materials import STEEL
@@ -32,14 +32,7 @@ def _frame(points: dict, members) -> Frame:
 
 
 def _solve(frame: Frame, loads: dict, fixed: str, n=4):
-    model = frame_model(frame, MeshOptions(order=1, elements_per_member=n))
-    model.constraints.fix(model.node(fixed))
-    F = np.zeros(model.n_dof)
-    for node, f in loads.items():
-        F[6 * model.node(node):6 * model.node(node) + 6] = f
-    u = solve_static(model.stiffness(), F, model.reduction())
-    block = next(b for b in model.blocks if isinstance(b, BeamBlock))
-    return model, block, section_forces(block, u)
+    return clamped_section_forces(frame, loads, (fixed,), n)
 
 
 def test_cantilever_section_forces_and_stresses_equal_the_closed_form():

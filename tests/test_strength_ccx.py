@@ -28,10 +28,9 @@ import shutil
 import numpy as np
 import pytest
 
-from chassisfe.fe.beam import BeamBlock
-from chassisfe.fe.beam_forces import section_forces, tube_stresses
-from chassisfe.fe.mesh import MeshOptions, frame_model
-from chassisfe.fe.solvers import solve_static
+from beam_statics import clamped_section_forces
+
+from chassisfe.fe.beam_forces import tube_stresses
 from chassisfe.io.calculix import LoadCase, deck_text, default_local2, parse_dat, run_frame
 from chassisfe.io.calculix_pipe import pipe_points, pipe_ring_radius, section_tractions
 from chassisfe.model.frame import Frame, Member
@@ -59,15 +58,8 @@ def _frame() -> Frame:
 
 
 def _ours(frame: Frame):
-    model = frame_model(frame, MeshOptions(order=1, elements_per_member=N))
-    for name in CLAMPED:
-        model.constraints.fix(model.node(name))
-    F = np.zeros(model.n_dof)
-    for name, f in LOADS.items():
-        F[6 * model.node(name):6 * model.node(name) + 6] = f
-    u = solve_static(model.stiffness(), F, model.reduction())
-    block = next(b for b in model.blocks if isinstance(b, BeamBlock))
-    return block, section_forces(block, u)
+    _, block, forces = clamped_section_forces(frame, LOADS, CLAMPED, N)
+    return block, forces
 
 
 def _shear_resultant(stress: np.ndarray, tangent: np.ndarray, area: float) -> np.ndarray:
