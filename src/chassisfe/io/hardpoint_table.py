@@ -44,6 +44,8 @@ from .yaml_doc import (COORDINATE_LIMIT_M, YamlDoc, check_number, coordinate, ma
 
 DEFAULT_MAX_OFFSET = 0.025     # m: a pickup farther than this from every tube is refused
 NODE_TOL = 1e-6                # m: a pickup this close to a frame node is that node
+MIRROR_TOL = 1e-3              # m: a mirrored row's attach node is the node this close to its
+                               # mirror image (x, -y, z)
 CORNERS = {"LF": ("front", -1), "RF": ("front", 1), "LR": ("rear", -1), "RR": ("rear", 1)}
 AXLES = {"FRONT": "front", "F": "front", "REAR": "rear", "R": "rear"}
 
@@ -94,6 +96,8 @@ class TablePoint:
     line: int
     name: str              # as written
     mirrored: bool
+    flipped: bool = False  # this corner's point is the mirror image of the row (y -> -y):
+                           # its attach node is mirrored too
 
 
 @dataclass(frozen=True)
@@ -140,6 +144,7 @@ def _add(points: dict, file: str, name: str, xyz, attach: str, line: int, field:
     for corner in corners:
         side = CORNERS[corner][1]
         p = xyz.copy()
+        flipped = bool(mirrored and xyz[1] != 0 and np.sign(xyz[1]) != side)
         if mirrored:
             p[1] = side * abs(xyz[1]) if xyz[1] != 0 else 0.0
         elif np.sign(p[1]) * side < 0 and role in ("WHEEL_CENTRE", "UBJ", "LBJ"):
@@ -150,7 +155,8 @@ def _add(points: dict, file: str, name: str, xyz, attach: str, line: int, field:
             raise InputError(f"{corner} {role} given twice: {previous.name!r} (line "
                              f"{previous.line}) and {name!r}", file=file, line=line,
                              field=field)
-        points[(corner, role)] = TablePoint(corner, role, p, attach, line, name, mirrored)
+        points[(corner, role)] = TablePoint(corner, role, p, attach, line, name, mirrored,
+                                            flipped)
 
 
 def _csv_table(path: Path) -> HardpointTable:
@@ -251,6 +257,28 @@ def nearest_tube(xyz: np.ndarray, nodes: Mapping[str, np.ndarray],
     return members[k][0], members[k][1], float(t[k]), float(gap[k])
 
 
+def attach_node(table: HardpointTable, p: TablePoint, names: list[str],
+                xyz: np.ndarray) -> str:
+    """The frame node of a point's ``attach``: as written, or on the side a mirrored row is
+    mirrored to, the frame node at the written node's mirror image (x, -y, z) within
+    :data:`MIRROR_TOL` (a row's every column is mirrored)."""
+    if p.attach not in names:
+        raise InputError(f"attach names {p.attach!r}, which is not a frame node",
+                         file=table.file, line=p.line, field=f"{p.name}.attach")
+    if not p.flipped:
+        return p.attach
+    image = xyz[names.index(p.attach)] * np.array([1.0, -1.0, 1.0])
+    gap = np.linalg.norm(xyz - image, axis=1)
+    k = int(np.argmin(gap))
+    if gap[k] > MIRROR_TOL:
+        raise InputError(f"attach {p.attach!r} mirrored to corner {p.corner}: no frame node at "
+                         f"its mirror image ({', '.join(f'{v * 1e3:.1f}' for v in image)}) mm "
+                         f"(nearest {names[k]}, {gap[k] * 1e3:.1f} mm off); give {p.corner}'s "
+                         "point in its own row with its own attach", file=table.file,
+                         line=p.line, field=f"{p.name}.attach")
+    return names[k]
+
+
 def chassis_role(axle: str, role: str, layout: CornerLayout = CornerLayout(),
                  given=()) -> bool:
     """Whether a role is a pickup on the chassis (inboard arm points, the rocker's mount node
@@ -296,14 +324,12 @@ def corner_points(table: HardpointTable, corner: str, nodes: Mapping[str, np.nda
                                  field=p.name)
             continue
         if p.attach:
-            if p.attach not in nodes:
-                raise InputError(f"attach names {p.attach!r}, which is not a frame node",
-                                 file=table.file, line=p.line, field=f"{p.name}.attach")
-            gap = float(np.linalg.norm(np.asarray(nodes[p.attach]) - p.xyz))
+            node = attach_node(table, p, names, xyz_all)
+            gap = float(np.linalg.norm(np.asarray(nodes[node]) - p.xyz))
             if gap <= NODE_TOL:
-                chassis_nodes[key] = p.attach
+                chassis_nodes[key] = node
             else:
-                attachments[key] = Attachment("bracket", node=p.attach, distance=gap)
+                attachments[key] = Attachment("bracket", node=node, distance=gap)
             continue
         dist = np.linalg.norm(xyz_all - p.xyz, axis=1)
         k = int(np.argmin(dist))

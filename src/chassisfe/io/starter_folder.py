@@ -10,6 +10,7 @@ it back before it is swapped in, so a folder that would not load is never writte
 from __future__ import annotations
 
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +18,7 @@ import yaml
 
 from ..model.frame import Frame
 from ..model.layout import RULE, derive_stations
+from ..model.spider import spread
 from ..units import length_factor
 from .bare_frame import table_corners
 from .hardpoint_table import read_hardpoint_table
@@ -59,7 +61,9 @@ def write_starter(stage: Path, name: str, frame: Frame, frame_files: dict[str, P
         copied[key] = Path(path).name
     shutil.copyfile(hardpoints, stage / Path(hardpoints).name)
     table = read_hardpoint_table(hardpoints)
-    corners = table_corners(Path(hardpoints), frame)
+    corners = {name: replace(c, pickups=spread(c.pickups, frame.names, frame.xyz,
+                                               1 if c.wheel_centre[1] > 0 else -1))
+               for name, c in table_corners(Path(hardpoints), frame).items()}
     stations = derive_stations(frame)
     scale = length_factor(units)
     vehicle = {"name": name,

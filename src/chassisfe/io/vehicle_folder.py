@@ -14,6 +14,7 @@ from ..model.frame import Frame, PointMass
 from ..model.materials import IsotropicMaterial, OrthotropicMaterial, material
 from ..model.occupants import Occupants
 from ..model.sections import BeamSection, decode_tube_key
+from ..model.spider import collinear
 from ..model.vehicle import Corner, Station, Variant, Vehicle
 from ..units import length_factor
 from .abaqus_input import read_abaqus
@@ -28,7 +29,7 @@ from .yaml_doc import (YamlDoc, _shown, check_number, coordinate, number, read_i
 
 TOP_KEYS = ("name", "description", "units", "nodes", "lines", "sections", "material",
             "materials", "masses", "stations", "corners", "suspension", "occupants", "panels",
-            "variants", "tyres", "material_cards", "abaqus")
+            "variants", "tyres", "material_cards", "abaqus", "allowables")
 VARIANT_KEYS = ("description", "modulus_scale", "remove_groups", "panels", "nodes", "lines",
                 "resize")
 
@@ -173,6 +174,30 @@ def _materials(doc: _Yaml) -> dict[str, IsotropicMaterial]:
     return out
 
 
+ALLOWABLE_KEYS = {"yield_mpa": "yield_strength", "ultimate_mpa": "ultimate_strength",
+                  "welded_yield_mpa": "welded_yield", "welded_ultimate_mpa": "welded_ultimate"}
+
+
+def _allowables(doc: _Yaml, frame: Frame) -> Frame:
+    """``allowables: {material: {yield_mpa, welded_yield_mpa, ultimate_mpa,
+    welded_ultimate_mpa, source}}``: the strengths of a tube material the frame's files do
+    not give (an Abaqus deck's *MATERIAL has none), for ``chassisfe strength``."""
+    given = _fields(doc, doc.data.get("allowables"), None, "allowables")
+    materials = dict(frame.materials)
+    for name, spec in given.items():
+        if name not in materials or not isinstance(materials[name], IsotropicMaterial):
+            raise doc.fail(f"no tube material {name!r} (the frame has "
+                           f"{', '.join(sorted(materials))})", "allowables", name)
+        spec = _fields(doc, spec, (*ALLOWABLE_KEYS, "source"), "allowables", name)
+        values = {attr: _float(doc, spec[key], "allowables", name, key, positive=True) * 1e6
+                  for key, attr in ALLOWABLE_KEYS.items() if key in spec}
+        if "yield_strength" not in values:
+            raise doc.fail("yield_mpa is required", "allowables", name)
+        source = text(doc, spec.get("source", doc.file), ("allowables", name, "source"))
+        materials[name] = replace(materials[name], **values, allowables_source=source)
+    return frame.replace(materials=materials)
+
+
 def _material_cards(doc: _Yaml, folder: Path, taken) -> dict[str, OrthotropicMaterial]:
     """``material_cards: {name: card.yaml}``: ply or core materials from material cards
     (``chassisfe coupons`` writes them; io/material_card.py), known by the key's name to the
@@ -292,6 +317,11 @@ def parse_corners(doc: _Yaml, spec: dict, frame: Frame, scale: float) -> dict[st
             if not frame.has_node(p):
                 raise doc.fail(f"pickup {p!r} of corner {name} is not a node of the frame",
                                 "corners", name, "pickups")
+        if collinear([frame.position(p) for p in pickups]):
+            raise doc.fail(f"corner {name}: its pickups {', '.join(pickups)} lie on one line, "
+                           "so its load spreader (the twist's rigid spider) cannot carry a "
+                           "moment: add a frame node off that line", "corners", name,
+                           "pickups")
         centre = _require(c, "wheel_centre", doc, "corners", name)
         corners[name] = Corner(name, coordinate(doc, centre, ("corners", name, "wheel_centre"),
                                                 scale), pickups)
@@ -366,6 +396,7 @@ def load_vehicle(folder: str | Path) -> Vehicle:
                            default if default not in user else "steel", sections, masses)
     if default in user:
         frame = frame.replace(materials={default: user[default]}, default_material=default)
+    frame = _allowables(doc, frame)
     cards = _material_cards(doc, folder, {default, *user})
     if cards:
         frame = frame.replace(materials={**frame.materials, **cards})

@@ -1,0 +1,138 @@
+"""What ``chassisfe new`` writes from a hardpoint table, the chain runs (issue 24, items 3, 4):
+load spreaders that are not collinear, mirrored rows that mirror their ``attach``, redundant
+pivots refused by name, and the layouts the table states."""
+
+import shutil
+
+import numpy as np
+import pytest
+from cli_runner import run_cli as _run
+
+from chassisfe.errors import InputError
+from chassisfe.io.hardpoint_table import corner_points, read_hardpoint_table
+from chassisfe.io.vehicle_folder import load_vehicle
+from paths import EXAMPLE, ROOT
+
+CAR = ROOT / "examples" / "pushrod_arb"
+TABLE = (CAR / "hardpoints.csv").read_text().splitlines()
+MM = 1e-3
+
+
+def _table(path, attach=None, rows_out=(), rows_in=(), settings=()):
+    """The pushrod_arb table with ``attach`` {row name: node} set, rows dropped or added and
+    key,value ``settings`` rows after ``units``."""
+    out = []
+    for row in TABLE:
+        name = row.split(",")[0]
+        if name in rows_out:
+            continue
+        if attach and name in attach:
+            row = ",".join(row.split(",")[:4] + [attach[name]])
+        out.append(row)
+        if row.startswith("units,"):
+            out += list(settings)
+    path.write_text("\n".join(out + list(rows_in)) + "\n")
+    return path
+
+
+def _rank(xyz, tol=1e-6):
+    """The rank of points' spread about their centroid: < 2 is on one line."""
+    xyz = np.asarray(xyz, float)
+    return np.linalg.matrix_rank(xyz - xyz.mean(axis=0), tol=tol)
+
+
+# --- load spreaders never collinear ----------------------------------------------------------
+
+REAR_ON_TWO = {"rear UCAF": "RLCAF1", "rear LCAF": "RLCAF1", "rear UCAA": "RLCAA1",
+               "rear LCAA": "RLCAA1", "rear rocker pivot": "RLCAA1",
+               "rear damper chassis": "RLCAA1", "rear toe link inboard": "RLCAA1"}
+
+
+def test_new_adds_a_node_off_the_line_of_two_spreader_nodes_and_strength_runs(tmp_path):
+    """Every rear chassis pickup on a bracket to one of two nodes (the issue's car: two
+    spreader nodes per rear corner): new's spider gets a third node off their line, and
+    strength on the folder runs (it stopped with 'coupling nodes are collinear')."""
+    hp = _table(tmp_path / "hp.csv", REAR_ON_TWO)
+    folder = tmp_path / "car"
+    _run(["new", str(folder), "--nodes", str(EXAMPLE / "nodes.inp"), "--lines",
+          str(EXAMPLE / "lines.inp"), "--units", "in", "--hardpoints", str(hp)])
+    v = load_vehicle(folder)
+    for name in ("LR", "RR"):
+        pickups = v.corners[name].pickups
+        two = [p for p in pickups if p[:5] in ("RLCAF", "RLCAA")]
+        assert len(two) == 2 and len(pickups) == 3, pickups
+        xyz = [v.frame.position(p) for p in pickups]
+        assert _rank(xyz) == 2
+        side = np.sign(v.corners[name].wheel_centre[1])
+        assert all(side * x[1] > 0 for x in xyz)
+    _run(["strength", str(folder), "--out", str(tmp_path / "s")])
+
+
+def test_collinear_spreader_in_vehicle_yaml_is_refused_naming_the_corner(tmp_path):
+    folder = tmp_path / "car"
+    shutil.copytree(EXAMPLE, folder)
+    spec = (folder / "vehicle.yaml").read_text()
+    lines = spec.splitlines()
+    lr = next(i for i, r in enumerate(lines) if r.strip().startswith("LR:"))
+    k = next(i for i, r in enumerate(lines[lr:], lr + 1) if "pickups:" in r)
+    v = load_vehicle(EXAMPLE)
+    two = v.corners["LR"].pickups[:2]
+    row = lines[k - 1]
+    lines[k - 1] = row[:row.index("pickups:")] + f"pickups: [{', '.join(two)}]"
+    (folder / "vehicle.yaml").write_text("\n".join(lines) + "\n")
+    with pytest.raises(InputError) as err:
+        load_vehicle(folder)
+    message = str(err.value)
+    assert message.startswith(f"{folder / 'vehicle.yaml'}:{k}: corners.LR.pickups: corner LR")
+    assert ", ".join(two) in message and "one line" in message and "\n" not in message
+    assert _rank([v.frame.position(p) for p in two]) < 2
+
+
+# --- mirrored rows mirror their attach -------------------------------------------------------
+
+def _frame_nodes(vehicle):
+    return dict(zip(vehicle.frame.names, vehicle.frame.xyz))
+
+
+def test_mirrored_attach_brackets_each_side_to_its_own_node(tmp_path):
+    """A mirrored front row bracketed to a left frame node: the right corner's bracket is to
+    the frame node at that node's mirror image, not across the car to the left one."""
+    ref = load_vehicle(CAR)
+    nodes = _frame_nodes(ref)
+    pivot = ref.suspension.corner("LF").point("ROCKER_PIVOT")
+    names = list(nodes)
+    xyz = np.array(list(nodes.values()))
+    near = np.linalg.norm(xyz - pivot, axis=1)
+    left = names[int(np.argsort(near)[1])]     # not the nearest: a real bracket, not a node
+    right = names[int(np.argmin(np.linalg.norm(xyz - nodes[left] * [1, -1, 1], axis=1)))]
+    assert right != left and nodes[right][1] == pytest.approx(-nodes[left][1])
+    folder = tmp_path / "car"
+    shutil.copytree(CAR, folder, ignore=shutil.ignore_patterns("*.py", "__pycache__"))
+    _table(folder / "hardpoints.csv", {"front rocker pivot": left})
+    v = load_vehicle(folder)
+    lf, rf = (v.suspension.corner(n).attachments["ROCKER_PIVOT"] for n in ("LF", "RF"))
+    assert (lf.kind, lf.node, rf.kind, rf.node) == ("bracket", left, "bracket", right)
+    assert rf.distance == pytest.approx(lf.distance, abs=2e-4)
+    assert rf.distance < 0.2                # the issue's bracket was 513 mm across the car
+    rows = (tmp_path / "c" / "pickups.csv")
+    _run(["check", str(folder), "--out", str(tmp_path / "c")])
+    text = rows.read_text()
+    assert f"rigid bracket to node {right}" in text and f"rigid bracket to node {left}" in text
+
+
+def test_mirrored_attach_without_a_mirror_node_names_line_and_field(tmp_path):
+    ref = load_vehicle(CAR)
+    nodes = _frame_nodes(ref)
+    nodes["X1"] = np.array([1854.2, -230.0, -380.0]) * MM       # no node at (x, +230, z)
+    members = [(m.a, m.b) for m in ref.frame.members]
+    hp = _table(tmp_path / "hp.csv", {"front rocker pivot": "X1"})
+    table = read_hardpoint_table(hp)
+    line = next(i for i, r in enumerate(hp.read_text().splitlines(), 1)
+                if r.startswith("front rocker pivot"))
+    corner_points(table, "LF", nodes, members, None)            # the left side is as given
+    with pytest.raises(InputError) as err:
+        corner_points(table, "RF", nodes, members, None)
+    message = str(err.value)
+    assert message.startswith(f"{hp}:{line}: front rocker pivot.attach: attach 'X1' mirrored "
+                              "to corner RF: no frame node at its mirror image")
+    assert "\n" not in message
