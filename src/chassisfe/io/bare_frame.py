@@ -7,10 +7,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-
 from ..errors import InputError
 from ..model.frame import Frame
-from ..model.layout import RULE, derive_corners, derive_stations
+from ..model.layout import MIRROR_TOL, RULE, derive_corners, derive_stations
 from ..model.vehicle import Corner, Vehicle
 from .abaqus_input import read_abaqus
 from .hardpoint_table import corner_points, read_hardpoint_table
@@ -34,7 +33,8 @@ def read_frame(nodes: Path | None, lines: Path | None, abaqus: Path | None, unit
 def table_corners(path: Path, frame: Frame) -> dict[str, Corner]:
     """Rigid-spider corners from a hardpoint table: the wheel centre, and as pickups the
     frame nodes its chassis points hold on to (the node itself, a bracket's node, or the
-    nearer end of the tube a pickup is tied to)."""
+    nearer end of the tube a pickup is tied to) on the corner's side of the car (y of the
+    wheel centre's sign): a node on the centreline is left out."""
     table = read_hardpoint_table(path)
     nodes = dict(zip(frame.names, frame.xyz))
     members = [(m.a, m.b) for m in frame.members]
@@ -47,8 +47,14 @@ def table_corners(path: Path, frame: Frame) -> dict[str, Corner]:
                 pickups.append(att.node)
             else:
                 pickups.append(att.a if att.xi <= 0.5 else att.b)
-        corners[name] = Corner(name, tuple(float(v) for v in points["WHEEL_CENTRE"]),
-                               tuple(dict.fromkeys(pickups)))
+        centre = tuple(float(v) for v in points["WHEEL_CENTRE"])
+        sign = 1.0 if centre[1] > 0 else -1.0      # a centreline node in both spiders would
+        side = [p for p in dict.fromkeys(pickups)   # tie the two wheels together
+                if sign * frame.position(p)[1] > MIRROR_TOL]
+        if not side:
+            raise InputError(f"corner {name}: none of its chassis pickups holds on to a frame "
+                             "node on its side of the car", file=str(path), field=name)
+        corners[name] = Corner(name, centre, tuple(side))
     return corners
 
 
