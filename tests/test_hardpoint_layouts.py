@@ -136,3 +136,46 @@ def test_mirrored_attach_without_a_mirror_node_names_line_and_field(tmp_path):
     assert message.startswith(f"{hp}:{line}: front rocker pivot.attach: attach 'X1' mirrored "
                               "to corner RF: no frame node at its mirror image")
     assert "\n" not in message
+
+
+# --- redundant pivots on one node refused ----------------------------------------------------
+
+def test_both_pivots_of_a_wishbone_on_one_node_are_refused_by_new_and_check(tmp_path):
+    """front UCAA bracketed to the frame node front UCAF is: one wishbone joined twice to one
+    node, refused at the table's line naming the corner and the joints; new writes nothing."""
+    ref = load_vehicle(CAR)
+    lf = ref.suspension.corner("LF")
+    node = lf.chassis_nodes["FUCAF"]
+    hp = _table(tmp_path / "hp.csv", {"front UCAA": node})
+    line = next(i for i, r in enumerate(hp.read_text().splitlines(), 1)
+                if r.startswith("front UCAA"))
+    folder = tmp_path / "car"
+    result = _run(["new", str(folder), "--abaqus", str(CAR / "frame.inp"), "--units", "mm",
+                   "--hardpoints", str(hp)], 2)
+    message = [r for r in result.output.splitlines() if r.startswith("error:")]
+    assert len(message) == 1 and not folder.exists()
+    assert f"{folder.name}" not in [p.name for p in tmp_path.iterdir()]
+    assert f"{hp}:{line}: front UCAA: corner LF: the joints LF.UCA.FUCAF and " \
+           f"LF.UCA.FUCAA" in message[0] and f"frame node {node}" in message[0]
+    # the same table in a folder: check refuses it
+    copy = tmp_path / "copy"
+    shutil.copytree(CAR, copy, ignore=shutil.ignore_patterns("*.py", "__pycache__"))
+    shutil.copyfile(hp, copy / "hardpoints.csv")
+    result = _run(["check", str(copy), "--out", str(tmp_path / "c")], 2)
+    assert f"{copy / 'hardpoints.csv'}:{line}: front UCAA: corner LF: the joints" in result.output
+
+
+def test_pivots_tied_near_one_tube_end_are_refused_too(tmp_path):
+    """front LCAA moved 5 mm off the node front LCAF is (tied to a tube whose nearer end is
+    that node): the same anchor, refused."""
+    ref = load_vehicle(CAR)
+    lf = ref.suspension.corner("LF")
+    xyz = lf.point("LCAF") / MM + [0.0, 0.0, -5.0]
+    row = f"front LCAA,{xyz[0]:.1f},{xyz[1]:.1f},{xyz[2]:.1f},"
+    folder = tmp_path / "car"
+    shutil.copytree(CAR, folder, ignore=shutil.ignore_patterns("*.py", "__pycache__"))
+    _table(folder / "hardpoints.csv", rows_out=("front LCAA",), rows_in=(row,))
+    with pytest.raises(InputError) as err:
+        load_vehicle(folder)
+    assert "the joints LF.LCA.FLCAF and LF.LCA.FLCAA" in str(err.value)
+    assert f"frame node {lf.chassis_nodes['FLCAF']}" in str(err.value)

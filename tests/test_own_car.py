@@ -245,7 +245,7 @@ def test_check_writes_picture_and_pickup_table(tmp_path, example):
     p = example.frame.position(c.chassis_nodes["FUCAF"]) * 1e3 + np.array([0.0, 0.0, -10.0])
     rows = _rows(example, ("LF", "LR"), lambda c, r: f"{c.axle} {r}")
     text = "units,mm\nname,x,y,z,attach\n" + "".join(
-        f"{n},{x!r},{y!r},{z!r},{'FUCAF1' if n == 'front UCAA' else ''}\n" if n != "front UCAF"
+        f"{n},{x!r},{y!r},{z!r},{'FLCAF1' if n == 'front UCAA' else ''}\n" if n != "front UCAF"
         else f"{n},{float(p[0])!r},{float(p[1])!r},{float(p[2])!r},\n" for n, x, y, z in rows)
     folder = _example_with_table(tmp_path, "hp.csv", text)
     _run(["check", str(folder), "--out", str(tmp_path / "c")])
@@ -254,6 +254,9 @@ def test_check_writes_picture_and_pickup_table(tmp_path, example):
     table = {(r.split(",")[0], r.split(",")[1]): r for r in
              (tmp_path / "c" / "pickups.csv").read_text().splitlines()}
     assert "tied to tube" in table[("LF", "FUCAF")] and "tied to tube" in table[("RF", "FUCAF")]
-    assert "rigid bracket to node FUCAF1" in table[("LF", "FUCAA")]
+    # (bracketed to another node than the one front UCAF holds on to: both pivots of one
+    # wishbone on one node are refused, tests/test_hardpoint_layouts.py); mirrored to RF
+    assert "rigid bracket to node FLCAF1" in table[("LF", "FUCAA")]
+    assert "rigid bracket to node FLCAF2" in table[("RF", "FUCAA")]
     assert "frame node FLCAF1" in table[("LF", "FLCAF")]
     assert "on the rack" in table[("LF", "TIE_ROD_INNER")]

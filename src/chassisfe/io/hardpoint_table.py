@@ -346,4 +346,35 @@ def corner_points(table: HardpointTable, corner: str, nodes: Mapping[str, np.nda
         attachments[key] = Attachment("tube", a=a, b=b, xi=xi, distance=gap)
     if not AXLE_PREFIX.get(axle):
         raise InputError(f"corner {corner}: unknown axle {axle}", file=table.file)
+    if layout is not None:
+        _one_anchor_per_pivot(table, corner, chassis_nodes, attachments)
     return points, chassis_nodes, attachments
+
+
+def _one_anchor_per_pivot(table: HardpointTable, corner: str, chassis_nodes: dict,
+                          attachments: dict) -> None:
+    """Refuse a wishbone whose two inboard pivots hold on to one frame node (the node, a
+    bracket's node, the nearer end of a tube): the multibody model would join one rigid
+    wishbone twice to one anchor, two redundant constraints (its settle does not converge)."""
+    axle = table.axle(corner)
+
+    def anchor(role):
+        key = hardpoint_name(axle, role)
+        if key in chassis_nodes:
+            return chassis_nodes[key], f"frame node {chassis_nodes[key]}"
+        return attachments[key].anchor, attachments[key].describe()
+
+    for arm, (fore, aft) in (("UCA", ("UCAF", "UCAA")), ("LCA", ("LCAF", "LCAA"))):
+        (a, how_a), (b, how_b) = anchor(fore), anchor(aft)
+        if a != b:
+            continue
+        first, second = sorted((table.points[(corner, r)] for r in (fore, aft)),
+                               key=lambda p: p.line)
+        joints = " and ".join(f"{corner}.{arm}.{hardpoint_name(axle, r)}" for r in (fore, aft))
+        raise InputError(f"corner {corner}: the joints {joints} (the "
+                         f"{'upper' if arm == 'UCA' else 'lower'} wishbone's inboard pivots, "
+                         f"{how_a}; {how_b}) both hold on to frame node {a}: redundant "
+                         "constraints on one node (the multibody settle cannot converge); give "
+                         f"one pivot another node (attach:, or a frame node of its own; "
+                         f"{first.name!r} is line {first.line})", file=table.file,
+                         line=second.line, field=second.name)

@@ -78,6 +78,14 @@ class Attachment:
     xi: float = 0.0
     distance: float = 0.0
 
+    @property
+    def anchor(self) -> str:
+        """The frame node the pickup holds on to: the bracket's node, or the nearer end of its
+        tube (where the multibody chassis anchors it, mbd/offframe.py)."""
+        if self.kind == "bracket":
+            return self.node
+        return self.a if self.xi <= 0.5 else self.b
+
     def describe(self) -> str:
         if self.kind == "bracket":
             return f"rigid bracket to node {self.node} ({self.distance * 1e3:.1f} mm)"
