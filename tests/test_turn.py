@@ -25,9 +25,10 @@ pytest.importorskip("exudyn")
 pytestmark = pytest.mark.slow
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "fsae2012"
+# the thesis's Eq. 6.7 as written (the default is the rigid kinematics, tests/test_turn_line.py)
 SHORT = TurnOptions(speed=8.0, radius=15.0, angle=math.radians(10), ramp_time=0.5,
-                    hold_time=0.3, steer_time=0.3, mesh=MeshOptions(order=1,
-                                                                    elements_per_member=2))
+                    hold_time=0.3, steer_time=0.3, kinematics="thesis",
+                    mesh=MeshOptions(order=1, elements_per_member=2))
 
 
 @pytest.fixture(scope="module")

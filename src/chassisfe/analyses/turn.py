@@ -19,7 +19,7 @@ import numpy as np
 from ..errors import InputError
 from ..mbd.turn import KINEMATICS, ConnectorTurn, Kinematics
 from ..mbd.tyres import TYRES
-from ..mbd.wheel_turn import SteerTable, WheelTurn
+from ..mbd.wheel_turn import STEERING, SteerTable, Steering, WheelTurn
 from ..mbd.wheels import MAX_YAW
 from ..model.vehicle import Vehicle
 from .manoeuvre import ManoeuvreOptions, ManoeuvreResult, simulate
@@ -34,8 +34,11 @@ class TurnOptions(ManoeuvreOptions):
     """SI. ``radius`` > 0 (m); ``direction`` "right" or "left"; ``tyre`` a name of the tyre
     registry (``mbd/tyres.py``: connector, rolling, slip); ``angle`` of the turn (rad),
     ``steer_time``, ``turn_step`` and ``ramp_step`` (s): None takes the tyre's defaults;
-    (:meth:`resolved`); ``kinematics`` the prescribed front wheel speeds (``mbd/turn.py``);
-    ``mu`` and
+    (:meth:`resolved`); ``kinematics`` the prescribed front wheel speeds (``mbd/turn.py``:
+    "rigid", one yaw rate, the default of every tyre; "thesis", Eq. 6.7 as written);
+    ``steering`` on a force-driven tyre (slip): "yaw-rate", the driver holding the line (the
+    default), or "fixed" at the Eq. 6.4 input (None: the tyre's default; kinematic tyres
+    are "fixed", their wheel speeds prescribe the path); ``mu`` and
     ``slip_zone`` (m/s) the rolling tyre's friction; ``blend`` (s) the connector turn's speed
     blend onto the wheel circles."""
 
@@ -47,7 +50,8 @@ class TurnOptions(ManoeuvreOptions):
     turn_step: float | None = None
     ramp_step: float | None = None
     blend: float = 0.1
-    kinematics: Kinematics = "thesis"
+    kinematics: Kinematics = "rigid"
+    steering: Steering | None = None
     mu: float = 1.0
     slip_zone: float = 0.05
 
@@ -62,6 +66,12 @@ class TurnOptions(ManoeuvreOptions):
         if self.kinematics not in KINEMATICS:
             raise InputError(f"must be thesis or rigid, got {self.kinematics!r}",
                              field="kinematics")
+        if self.steering is not None and self.steering not in STEERING:
+            raise InputError(f"must be {' or '.join(STEERING)}, got {self.steering!r}",
+                             field="steering")
+        if self.steering == "yaw-rate" and TYRES[self.tyre].kinematic:
+            raise InputError(f"yaw-rate steering needs a force-driven tyre (slip); the "
+                             f"{self.tyre} tyre's path is prescribed", field="steering")
         o = self.resolved()
         for name in ("radius", "angle", "turn_step", "ramp_step", "mu", "slip_zone"):
             value = getattr(o, name)
@@ -83,7 +93,8 @@ class TurnOptions(ManoeuvreOptions):
         the new tyre's defaults."""
         d = TYRES[self.tyre].defaults
         given = {"angle": math.radians(d.angle_deg), "steer_time": d.steer_time,
-                 "turn_step": d.turn_step, "ramp_step": d.ramp_step}
+                 "turn_step": d.turn_step, "ramp_step": d.ramp_step,
+                 "steering": "fixed" if TYRES[self.tyre].kinematic else "yaw-rate"}
         out = {k: v for k, v in given.items() if getattr(self, k) is None}
         return replace(self, **out) if out else self
 
@@ -131,7 +142,8 @@ def manoeuvre(vehicle: Vehicle, options: TurnOptions):
                   kinematics=options.kinematics)
     if not tyre.on_wheels:
         return ConnectorTurn(**common, blend=options.blend)
-    return WheelTurn(**common, steer=steer_table(vehicle, rack), tyre=tyre)
+    return WheelTurn(**common, steer=steer_table(vehicle, rack), tyre=tyre,
+                     steering=options.steering)
 
 
 def run(vehicle: Vehicle, options: TurnOptions = TurnOptions(), progress=None

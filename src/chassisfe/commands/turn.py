@@ -25,6 +25,32 @@ from .bump import _run_with_progress
 OPTION_NAMES = {"ramp_time": "--ramp", "hold_time": "--hold", "n_modes": "--modes"}
 
 
+def steady_lines(s: dict) -> list[str]:
+    """The console lines of the steady turn against Eq. 6.5 and of the saturated tyres."""
+    m, a = s.get("steady_chassis") or {}, s["lateral_acceleration_eq_6_5_m_per_s2"]
+    out = []
+    if m and math.isfinite(m.get("lateral_acceleration_m_per_s2", math.nan)):
+        lat, r = m["lateral_acceleration_m_per_s2"], m["radius_m"]
+        dr = 100 * (r / s["radius_m"] - 1)
+        out.append(f"  steady: lateral acceleration {lat:.3f} m/s^2 (v^2/R = {a:.3f}, "
+                   f"{100 * (lat / a - 1):+.1f} %), radius {r:.2f} m ({dr:+.1f} %), speed "
+                   f"{m['speed_m_per_s']:.3f} m/s")
+    front = s.get("steady_lateral_acceleration_front_m_per_s2")
+    if front:
+        out.append("  front ground nodes' lateral acceleration: " + ", ".join(
+            f"{k} {v:.3f}" for k, v in front.items()) + " m/s^2")
+    if s.get("rack_correction_mm") is not None:
+        out.append(f"  the driver holds the line: rack {s['rack_steady_mm']:+.3f} mm "
+                   f"({s['rack_correction_mm']:+.3f} mm beyond Eq. 6.4)")
+    for row in s.get("saturation") or []:
+        share = row.get("share_of_turn")
+        out.append(f"  saturated: {row['tyre']} from t = {row['first_s']:.3f} s "
+                   f"({row['phase']}), friction use up to {row['friction_use_peak']:.3f}, "
+                   f"{row['time_at_limit_s']:.2f} s at the limit"
+                   + (f" ({100 * share:.0f} % of the turn)" if share is not None else ""))
+    return out
+
+
 def register(app: typer.Typer) -> None:
     @app.command()
     def turn(
@@ -39,8 +65,11 @@ def register(app: typer.Typer) -> None:
         angle: float = typer.Option(None, help="turn angle (deg); 90 on connector tyres, 60 "
                                     "on wheels (at most 80 there)"),
         direction: str = typer.Option("right", help="right or left"),
-        kinematics: str = typer.Option("thesis", help="front ground-node speeds: thesis "
-                                       "(Eq. 6.7, v_wc = sqrt(R_wc a)) or rigid (v R_wc / R)"),
+        kinematics: str = typer.Option("rigid", help="front wheel speeds: rigid (v R_wc / R, "
+                                       "one yaw rate; the default) or thesis (Eq. 6.7 as "
+                                       "written, v_wc = sqrt(R_wc a): the front wheels fight)"),
+        steering: str = typer.Option(None, help="slip tyre: yaw-rate (the driver holds the "
+                                     "line; the default) or fixed (the Eq. 6.4 rack input)"),
         out: Path = typer.Option(Path("out/turn"), "--out", help="output folder"),
         variant: str = typer.Option("base", help="chassis variant"),
         ramp: float = typer.Option(5.0, help="time to reach the speed (s)"),
@@ -76,7 +105,8 @@ def register(app: typer.Typer) -> None:
                     speed=speed, radius=radius, direction=direction,
                     angle=None if angle is None else math.radians(angle), ramp_time=ramp,
                     hold_time=hold, steer_time=steer_time, turn_step=turn_step,
-                    kinematics=kinematics, n_modes=modes, tyre=tyre, mu=mu,
+                    kinematics=kinematics, steering=steering, n_modes=modes, tyre=tyre,
+                    mu=mu,
                     mesh=MeshOptions(order=order, elements_per_member=elements))
             with step("reading the vehicle"):
                 vehicle = load_vehicle(example).with_variant(variant)
@@ -99,16 +129,12 @@ def register(app: typer.Typer) -> None:
                 write_json(stage / "summary.json", summary)
                 build_report(stage, vehicle)
         s = summary
-        lat = s.get("steady_lateral_acceleration_front_m_per_s2",
-                    s.get("steady_lateral_acceleration_m_per_s2"))
-        lat = ", ".join(f"{k} {v:.3f}" for k, v in lat.items()) if isinstance(lat, dict) else \
-            f"{lat:.3f}"
         console.print(f"  {s['steps']} steps, {s['simulated_s']:.3f} s simulated, wall "
-                      f"{s['wall_s']['total_s'] + s['wall_s']['build_s']:.1f} s; steady lateral "
-                      f"acceleration {lat} m/s^2 "
-                      f"(v^2/R = {s['lateral_acceleration_eq_6_5_m_per_s2']:.3f}); roll "
+                      f"{s['wall_s']['total_s'] + s['wall_s']['build_s']:.1f} s; roll "
                       f"{s['roll_deg']['change']:+.3f} deg, pitch {s['pitch_deg']['change']:+.3f}"
                       " deg over the turn", highlight=False)
+        for line in steady_lines(s):
+            console.print(line, highlight=False)
         for e in result.events:
             console.print(f"  {e.kind} at t = {e.time:.4f} s ({e.where}): {e.detail}",
                           highlight=False)

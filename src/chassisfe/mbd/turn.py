@@ -10,14 +10,18 @@
    R = v^2 / a, R_wc = R +- T/2, v_wc = sqrt(R_wc a), V = v_wc (cos theta, sin theta), theta the
    angle on the wheel's circle. The rear ground nodes trail freely (U3 held).
 
-``kinematics="thesis"`` uses Eq. 6.7 as written; each front wheel then has the lateral
-acceleration a on its own circle, but the two wheels turn at different rates (omega = sqrt(a /
-R_wc), differing by ~ T / (2R)), so the outer node trails the inner by an arc T theta / 2 after
-a turn of theta and the prescribed front track grows to sqrt(T^2 + (T theta / 2)^2) ~ T + T
-theta^2 / 8: 4.6 mm after 10 deg, 325 mm after 90 deg (the car is then torn apart: a
-``track_change`` event says so). ``kinematics="rigid"`` uses v_wc = v R_wc / R (one yaw rate,
-the front track kept), which the thesis's formula approximates to first order only in half. The
-speed change at the turn's start (v to v_wc) is blended over ``blend`` s.
+``kinematics="rigid"`` (the default) uses v_wc = v R_wc / R: Eq. 6.7 with each front wheel's
+own lateral acceleration a R_wc / R in place of the car's a (the wheel centres of a car that
+yaws at one rate v / R), so the paths keep the front track and never fight the car.
+``kinematics="thesis"`` uses Eq. 6.7 as written (to reproduce 6.2.1); each front wheel then has
+the lateral acceleration a on its own circle, but the two wheels turn at different rates
+(omega = sqrt(a / R_wc), differing by ~ T / (2R)), so the outer node trails the inner by an
+arc T theta / 2 after a turn of theta and the prescribed front track grows to
+sqrt(T^2 + (T theta / 2)^2) ~ T + T theta^2 / 8: 4.6 mm after 10 deg, 325 mm after 90 deg
+(the car is then torn apart: a ``track_change`` event says so; at 11.176 m/s on R = 30 m the
+example's springs reach their stops and the solve diverges 1 s into the turn); the rigid
+speeds are what the thesis's formula approximates to first order only in half. The speed
+change at the turn's start (v to v_wc) is blended over ``blend`` s.
 
 The hold of the tyre connector's rotation is a coordinate constraint between the ground node's
 and the upright's z-rotation coordinates (both ``RotationRxyz``, offset = their difference when
@@ -39,10 +43,12 @@ import numpy as np
 
 from .manoeuvre import (Event, Phase, RunRecord, SolverSettings, Variable, chassis_x0,
                         peak_pickup_loads, speed_ramp)
+from .turn_steady import steady_motion
 from .vehicle import TABLE_6_2, VehicleMBD
 
 TURN_RELEASED = ("U3",)           # turn step: ground nodes hold only U3 (UR3 released)
 TRACK_TOLERANCE = 0.005           # m: a prescribed front-track change that strains the car
+STEADY_DELAY = 0.3                # s after the speed blend: the roll has settled (steady window)
 Kinematics = Literal["thesis", "rigid"]
 KINEMATICS = ("thesis", "rigid")
 
@@ -70,7 +76,7 @@ class ConnectorTurn:
     # took 1431 Newton iterations instead of 1896, roll and peak pickup loads within 2e-5
     solver: SolverSettings = SolverSettings(newton_contractivity=0.25, newton_iterations=4,
                                             newton_tolerance=1e-5)
-    kinematics: Kinematics = "thesis"
+    kinematics: Kinematics = "rigid"
     name: str = "connector-tyre turn"
 
     @property
@@ -171,11 +177,23 @@ class ConnectorTurn:
                 "ramp_end_s": self.gravity_time + self.ramp_time,
                 "hold_end_s": self.gravity_time + self.ramp_time + self.hold_time}
 
+    def steady_window(self, ds) -> np.ndarray:
+        return ds["time"].values >= self.turn_start + self.blend + STEADY_DELAY
+
     def summary(self, record: RunRecord) -> dict:
-        """The front ground nodes' steady lateral acceleration (the prescribed path's: it
+        """The chassis's steady motion (speed, lateral acceleration, radius of its centre of
+        mass), the front ground nodes' steady lateral acceleration (the prescribed path's: it
         checks the path generator, not the car) and wheel radii, beside the turn summary."""
+        ds = record.dataset
+        motion = steady_motion(ds, self.steady_window(ds)) if ds.sizes["time"] else {}
+        a = self.lateral_acceleration
         return {**turn_summary(self, record), "tyre": "connector",
-                "kinematics": self.kinematics,
+                "kinematics": self.kinematics, "steady_chassis": motion,
+                "steady_lateral_acceleration_m_per_s2":
+                    motion.get("lateral_acceleration_m_per_s2"),
+                "steady_vs_eq_6_5": {
+                    "lateral_acceleration": motion["lateral_acceleration_m_per_s2"] / a - 1,
+                    "radius": motion["radius_m"] / abs(self.radius) - 1} if motion else {},
                 "steady_lateral_acceleration_front_m_per_s2":
                     front_lateral_acceleration(record.dataset, self.blend),
                 "front_wheel_radius_m": record.extra["wheel_radius"]}

@@ -15,9 +15,10 @@
 3. **turn**: over ``steer_time`` the rack moves linearly to the steering input of Eq. 6.4 and
    the front wheel speeds follow: at each intermediate rack travel the mean steer delta (the
    steering calibration) gives the radius R = l / delta and Eqs. 6.5-6.9 the inside and outside
-   wheel speeds (``kinematics`` as in ``mbd/turn.py``: "thesis", Eq. 6.7 v_wc = sqrt(R_wc a);
-   "rigid", v_wc = v R_wc / R), each turned into omega = v_wc / r; then both are held until the
-   car has gone ``angle`` round the circle.
+   wheel speeds (``kinematics`` as in ``mbd/turn.py``: "rigid", the default, v_wc = v R_wc / R,
+   one yaw rate; "thesis", Eq. 6.7 as written, v_wc = sqrt(R_wc a), which gives the two front
+   wheels speeds no rigid car rolls at: the no-slip discs fight and slide), each turned into
+   omega = v_wc / r; then both are held until the car has gone ``angle`` round the circle.
 
 **Slip tyre** (7.2.1), ``mbd/tyres.SlipTyre``: the same settle, release and switch, but the discs
 stay off: the slip tyre of ``mbd/tyre_force.py`` (vertical load from the penetration, Magic
@@ -25,8 +26,12 @@ Formula forces at the contact point) acts on each wheel; the rear wheels are dri
 from a speed controller
 (``SpeedController``: a PI law on the chassis's forward speed, the stand-in for engine and
 differential; open differential: equal torque left and right, reacted by the chassis), the front
-wheels roll freely; the rack ramps to the Eq. 6.4 input and is held: the path follows from the
-tyre forces.
+wheels roll freely; the rack ramps to the Eq. 6.4 input and (``steering="yaw-rate"``, the
+default of ``analyses/turn.py`` for this tyre) the driver holds the line: the yaw-rate
+controller of ``mbd/drivers.py`` corrects the steer on the yaw-rate error against v / R, as on
+the skidpad, so the path's radius is R whatever slip angles the tyres need (with
+``steering="fixed"`` the rack stays at the Eq. 6.4 input and the radius follows from the tyre
+forces: 2-3 % tighter on the example, which oversteers slightly).
 
 One manoeuvre, :class:`WheelTurn`, for both: what differs is the tyre (``mbd/tyres.py``), which
 adds its items, takes over at the switch and reports its contact per wheel.
@@ -40,13 +45,23 @@ from dataclasses import dataclass, replace
 import numpy as np
 import xarray as xr
 
+from typing import Literal
+
+from ..model.tyre import magic_formula
+from .drivers import SteeringGains, YawRateSteering
 from .manoeuvre import Event, Phase, RunRecord, SolverSettings, Variable
 from .on_wheels import ROLLING, contact_variables, prepare_wheels, straight_phases
 from .settle import check_release_time
 from .turn import Kinematics, turn_attributes, turn_summary, turn_variables
+from .turn_steady import saturation, steady_motion, switch_contact
 from .tyres import TyreModel
 from .vehicle import VehicleMBD
+
 G = 9.80665
+Steering = Literal["fixed", "yaw-rate"]
+STEERING = ("fixed", "yaw-rate")
+#: friction use of the Magic Formula tyre counted as its limit (of its peaks at the load)
+MF_LIMIT = 0.98
 #: modified Newton: how slowly it may contract (and for how many iterations) before it builds
 #: a new Jacobian, the costly part with a flexible chassis
 WHEEL_NEWTON = SolverSettings(newton_contractivity=0.5, newton_iterations=8)
@@ -95,11 +110,18 @@ class WheelTurn:
     ramp_step: float = 0.02
     turn_step: float = 0.01
     release_time: float = 0.8
-    kinematics: Kinematics = "thesis"
+    kinematics: Kinematics = "rigid"
+    steering: Steering = "fixed"
+    gains: SteeringGains = SteeringGains()
     newton: SolverSettings = TURN_NEWTON
 
     def __post_init__(self):
         check_release_time(self.release_time)
+        if self.steering not in STEERING:
+            raise ValueError(f"unknown steering {self.steering!r}")
+        if self.steering == "yaw-rate" and self.tyre.kinematic:
+            raise ValueError("steering='yaw-rate' needs a force-driven tyre: the "
+                             f"{self.tyre.name} tyre's path is prescribed by its wheel speeds")
 
     @property
     def name(self) -> str:
@@ -156,20 +178,61 @@ class WheelTurn:
         raise ValueError(f"unknown kinematics {self.kinematics!r}")
 
     # --- the manoeuvre contract (mbd/manoeuvre.py) --------------------------------------
+    def steer_ramp(self, t: float) -> float:
+        return self.rack_at(t) / self.rack_travel if self.rack_travel else 0.0
+
     def prepare(self, vm: VehicleMBD, record: RunRecord) -> None:
         prepare_wheels(vm, record, self.tyre)
+        if self.steering == "yaw-rate":
+            slope = float(np.interp(self.rack_travel, self.steer.rack, self.steer.delta)
+                          / self.rack_travel)
+            record.extra["steering"] = YawRateSteering(
+                vm, self.rack_at, lambda t: self.steer_ramp(t) / self.radius, slope,
+                self.steer.wheelbase, self.gains, self.turn_start + self.steer_time)
+
+    def rack(self, record: RunRecord):
+        """The rack travel against time: the Eq. 6.4 ramp, or the driver holding the line."""
+        return record.extra.get("steering") or self.rack_at
 
     def phases(self, vm: VehicleMBD, record: RunRecord) -> list[Phase]:
         t3 = self.turn_start
-        return [*straight_phases(self, vm, record, self.rack_at),
+        return [*straight_phases(self, vm, record, self.rack(record)),
                 Phase("turn", t3, t3 + self.turn_duration, self.turn_step, ROLLING)]
+
+    def phase_spans(self) -> list[tuple[str, float, float]]:
+        t1, t2, t3 = self.ramp_start, self.ramp_start + self.ramp_time, self.turn_start
+        return [("release", self.gravity_time, t1), ("ramp", t1, t2), ("hold", t2, t3),
+                ("turn", t3, t3 + self.turn_duration)]
 
     def variables(self, vm: VehicleMBD, record: RunRecord) -> dict[str, Variable]:
         """The turn's variables with the contact points as ``ground_path`` and per wheel the
-        tyre forces (SAE contact axes, road on tyre), slips, friction use and rolling speed."""
-        out = turn_variables(vm, record, self.rack_at)
+        tyre forces (SAE contact axes, road on tyre), slips, friction use and rolling speed;
+        ``limit_use`` the friction use against the tyre's limit."""
+        ctl = record.extra.get("steering")
+        out = turn_variables(vm, record, ctl.rack_at if ctl else self.rack_at)
+        if ctl:
+            out["rack_input"] = Variable(("time",), out["rack_input"].values, "m",
+                                         "rack travel as steered (feed-forward Eq. 6.4 and the "
+                                         "yaw-rate controller holding the line)")
         out.update(contact_variables(vm, record, self.tyre, self.ramp_start))
+        out["limit_use"] = Variable(("time", "corner"), self.limit_use(
+            out["tyre_fx"].values, out["tyre_fy"].values, out["tyre_fz"].values), "1",
+            "friction use against the limit: |F_xy| / (mu F_z) (rolling tyre); sqrt((F_x / "
+            "mu_x F_z)^2 + (F_y / mu_y F_z)^2) with the Magic Formula's peaks (slip tyre)")
         return out
+
+    def limit_use(self, fx, fy, fz) -> np.ndarray:
+        """Friction use against the tyre's limit (``limit_use`` above); 0 without load."""
+        on = fz > 0
+        z = np.maximum(fz, 1e-9)
+        if self.tyre.friction is not None or getattr(self.tyre, "tyre", None) is None:
+            return np.where(on, np.hypot(fx, fy) / ((self.tyre.friction or 1.0) * z), 0.0)
+        f = magic_formula(self.tyre.tyre, z, 0.0, 0.0)
+        return np.where(on, np.hypot(fx / (f.mu_x * z), fy / (f.mu_y * z)), 0.0)
+
+    @property
+    def limit(self) -> float:
+        return 0.99 if self.tyre.friction is not None else MF_LIMIT
 
     def attributes(self, record: RunRecord) -> dict:
         return {**turn_attributes(self, record), "tyre": self.tyre.name,
@@ -181,29 +244,24 @@ class WheelTurn:
                 "tyre_forces": "SAE contact axes: x heading, y right, z down; road on tyre"}
 
     def events(self, vm: VehicleMBD, record: RunRecord) -> list[Event]:
-        return wheel_events(record.dataset, self.ramp_start, self.tyre.friction,
-                            self.lateral_acceleration, self.turn_start)
+        ds = record.dataset
+        out = wheel_events(ds, self.ramp_start, self.tyre.friction, self.lateral_acceleration,
+                           self.turn_start)
+        if self.tyre.friction is None and "limit_use" in ds:       # the Magic Formula's peak
+            for row in saturation(ds, ds["limit_use"].values, self.ramp_start,
+                                  self.phase_spans(), self.limit):
+                out.append(Event("sliding", row["first_s"], row["tyre"],
+                                 f"friction use {row['friction_use_at_first']:.3f} of the "
+                                 "Magic Formula's peak at its load: the tyre is at its limit"))
+        return out
 
     def steady_window(self, ds: xr.Dataset) -> np.ndarray:
         return ds["time"].values >= self.turn_start + self.steer_time + 0.2
 
     def chassis_motion(self, ds: xr.Dataset) -> dict[str, float]:
         """Speed, lateral acceleration and radius of the chassis centre of mass, averaged
-        over the steady window."""
-        keep = np.r_[True, np.diff(ds["time"].values) > 1e-12]
-        t = ds["time"].values[keep]
-        v = ds["chassis_v"].values[keep, :2]
-        a = np.gradient(v, t, axis=0) if len(t) > 1 else np.zeros_like(v)
-        speed = np.linalg.norm(v, axis=1)
-        lat = np.abs(v[:, 0] * a[:, 1] - v[:, 1] * a[:, 0]) / np.maximum(speed, 1e-9)
-        w = self.steady_window(ds)[keep]
-        w[-2:] = False
-        if not w.any():
-            return {"speed_m_per_s": float("nan"), "lateral_acceleration_m_per_s2": float("nan"),
-                    "radius_m": float("nan")}
-        s, al = float(speed[w].mean()), float(lat[w].mean())
-        return {"speed_m_per_s": s, "lateral_acceleration_m_per_s2": al,
-                "radius_m": s * s / al if al > 0 else float("inf")}
+        over the steady window (``turn_steady.steady_motion``)."""
+        return steady_motion(ds, self.steady_window(ds))
 
     def straight_line_speed(self, ds: xr.Dataset) -> dict[str, float]:
         """At the end of the hold (straight, at speed): chassis speed and each wheel's rolling
@@ -227,13 +285,30 @@ class WheelTurn:
         def peak(key, scale=1.0):
             return {str(c): float(scale * np.abs(ds[key].sel(corner=c).values[turn]).max())
                     for c in ds["corner"].values} if turn.any() else {}
-        return {**turn_summary(self, record), "tyre": self.tyre.name,
-                "kinematics": ds.attrs["kinematics"], "steady_chassis": motion,
-                "steady_lateral_acceleration_m_per_s2": motion["lateral_acceleration_m_per_s2"],
-                "straight_line_speed": self.straight_line_speed(ds), "mu": self.tyre.friction,
-                "peak_slip_ratio_turn": peak("slip_ratio"),
-                "peak_slip_angle_deg_turn": peak("slip_angle", 180 / np.pi),
-                "peak_friction_use_turn": peak("friction_use")}
+        a = self.lateral_acceleration
+        out = {**turn_summary(self, record), "tyre": self.tyre.name,
+               "kinematics": ds.attrs["kinematics"], "steering": self.steering,
+               "steady_chassis": motion,
+               "steady_lateral_acceleration_m_per_s2": motion["lateral_acceleration_m_per_s2"],
+               "steady_vs_eq_6_5": {
+                   "lateral_acceleration": motion["lateral_acceleration_m_per_s2"] / a - 1,
+                   "radius": motion["radius_m"] / abs(self.radius) - 1},
+               "straight_line_speed": self.straight_line_speed(ds), "mu": self.tyre.friction,
+               "peak_slip_ratio_turn": peak("slip_ratio"),
+               "peak_slip_angle_deg_turn": peak("slip_angle", 180 / np.pi),
+               "peak_friction_use_turn": peak("friction_use"),
+               "peak_limit_use_turn": peak("limit_use") if "limit_use" in ds else {},
+               "saturation": saturation(ds, ds["limit_use"].values, self.ramp_start,
+                                        self.phase_spans(), self.limit)
+               if "limit_use" in ds else [],
+               "switch_contact": switch_contact(ds, self.ramp_start, self.turn_start,
+                                                self.tyre.friction)}
+        if self.steering == "yaw-rate":
+            w = self.steady_window(ds)
+            rack = float(ds["rack_input"].values[w].mean()) if w.any() else float("nan")
+            out["rack_steady_mm"] = rack * 1e3
+            out["rack_correction_mm"] = (rack - self.rack_travel) * 1e3
+        return out
 
 
 def wheel_events(ds: xr.Dataset, switch_time: float, mu: float | None,
