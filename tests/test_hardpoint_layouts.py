@@ -6,8 +6,10 @@ import shutil
 
 import numpy as np
 import pytest
+import yaml
 from cli_runner import run_cli as _run
 
+from chassisfe.analyses.kinematics import solve_corner
 from chassisfe.errors import InputError
 from chassisfe.io.hardpoint_table import corner_points, read_hardpoint_table
 from chassisfe.io.vehicle_folder import load_vehicle
@@ -179,3 +181,139 @@ def test_pivots_tied_near_one_tube_end_are_refused_too(tmp_path):
         load_vehicle(folder)
     assert "the joints LF.LCA.FLCAF and LF.LCA.FLCAA" in str(err.value)
     assert f"frame node {lf.chassis_nodes['FLCAF']}" in str(err.value)
+
+
+# --- the table states every layout -----------------------------------------------------------
+
+def _new(tmp_path, hp, name="car"):
+    folder = tmp_path / name
+    result = _run(["new", str(folder), "--abaqus", str(CAR / "frame.inp"), "--units", "mm",
+                   "--hardpoints", str(hp)])
+    return folder, result.output
+
+
+def _ratios(vehicle):
+    return {c.name: solve_corner(c).motion_ratio for c in vehicle.suspension.corners}
+
+
+@pytest.fixture(scope="module")
+def example_ratios():
+    """The hand-edited example's (push rod on the lower wishbone, rocker on two points;
+    pull rod on the upper wishbone, rocker axis a direction): 0.5667 front, 0.8644 rear."""
+    ratios = _ratios(load_vehicle(CAR))
+    assert ratios["LF"] == pytest.approx(0.5667, abs=1e-4)
+    assert ratios["LR"] == pytest.approx(0.8644, abs=1e-4)
+    return ratios
+
+
+STATED = ("front.rod_on,lower_wishbone", "front.rod,push", "rear.rod_on,upper_wishbone",
+          "rear.rocker_axis,-1,0,0", "front.tyre_radius_mm,254", "rear.tyre_radius_mm,254")
+
+
+def test_table_stating_the_rods_on_the_wishbones_gives_the_examples_motion_ratios(
+        tmp_path, example_ratios):
+    """The table states the layout; new leaves it to the table (suspension.yaml has no
+    rod_on), the reader fills it in: the motion ratios of the hand-edited example to 1e-6."""
+    folder, output = _new(tmp_path, _table(tmp_path / "hp.csv", settings=STATED))
+    spec = yaml.safe_load((folder / "suspension.yaml").read_text())
+    assert "rod_on" not in (spec["axles"]["front"].get("layout") or {})
+    assert "radius_mm" not in spec["axles"]["front"]["tyre"]
+    assert "front.rod_on lower_wishbone: stated in the table (line 5)" in output
+    v = load_vehicle(folder)
+    assert v.suspension.corner("LF").layout.rod_on == "lower_wishbone"
+    assert v.suspension.corner("RR").layout.rod_on == "upper_wishbone"
+    assert v.suspension.axles["rear"].tyre.radius == pytest.approx(0.254)
+    for name, ratio in _ratios(v).items():
+        assert ratio == pytest.approx(example_ratios[name], abs=1e-6), name
+
+
+def test_new_infers_the_layout_from_the_geometry(tmp_path, example_ratios):
+    """No statement: the rod's member is the body its outboard end lies nearest to, the rear
+    rocker's axis the normal of its plane, the bar's links on the rockers; written into
+    suspension.yaml with a note each, and the example's motion ratios to 1e-6."""
+    folder, output = _new(tmp_path, CAR / "hardpoints.csv")
+    spec = yaml.safe_load((folder / "suspension.yaml").read_text())["axles"]
+    assert spec["front"]["layout"]["rod_on"] == "lower_wishbone"
+    assert spec["front"]["layout"]["rod"] == "push"
+    assert spec["rear"]["layout"]["rod_on"] == "upper_wishbone"
+    assert spec["rear"]["layout"]["rod"] == "pull"
+    assert np.allclose(np.abs(spec["rear"]["layout"]["rocker_axis"]), [1, 0, 0])
+    assert spec["front"]["anti_roll_bar"]["links_to"] == "rocker"
+    assert "PULLROD_UPRIGHT lies 25.0 mm from the lower_wishbone" in output
+    assert "# " + "  front.rod_on lower_wishbone" in (folder / "suspension.yaml").read_text()
+    for name, ratio in _ratios(load_vehicle(folder)).items():
+        assert ratio == pytest.approx(example_ratios[name], abs=1e-6), name
+
+
+def test_a_stated_layout_overrides_the_inference(tmp_path, example_ratios):
+    """F.rod_on,upright (against the geometry's lower wishbone): obeyed; the motion ratio is
+    then that of a rod on the upright (3.3 % above the example's on this geometry)."""
+    folder, _ = _new(tmp_path, _table(tmp_path / "hp.csv", settings=("F.rod_on,upright",)))
+    v = load_vehicle(folder)
+    assert v.suspension.corner("LF").layout.rod_on == "upright"
+    off = _ratios(v)["LF"] / example_ratios["LF"] - 1
+    assert abs(off) > 1e-2, off
+
+
+def test_direct_acting_t_bar_heave_spring_and_ground_from_the_table(tmp_path):
+    """The other layouts: a direct-acting rear spring on the lower wishbone (no rod rows), a
+    front T-bar with its links on the rockers, a heave spring on the rockers and the tyre
+    radius from GROUND."""
+    drop = ("rear pull rod outboard", "rear pull rod inboard", "rear rocker pivot",
+            "rear damper rocker", "front ARB bearing")
+    hp = _table(tmp_path / "hp.csv", rows_out=drop, rows_in=(
+        "rear damper wishbone,216.0,-400.0,-150.0,", "front ARB pivot,1955.8,0.0,-340.0,",
+        "front ARB junction,1854.2,0.0,-311.0,", "front heave spring,1854.2,-168.0,-409.1,",
+        "rear ground,203.2,-600.0,0.0,"))
+    folder, output = _new(tmp_path, hp)
+    spec = yaml.safe_load((folder / "suspension.yaml").read_text())["axles"]
+    assert spec["rear"]["layout"] == {"spring_on": "lower_wishbone"}
+    assert spec["front"]["anti_roll_bar"]["type"] == "T"
+    assert spec["front"]["anti_roll_bar"]["links_to"] == "rocker"
+    assert spec["front"]["heave_spring"]["on"] == "rocker"
+    assert spec["rear"]["tyre"]["radius_mm"] == pytest.approx(254.0)      # 0 - (-254) mm
+    v = load_vehicle(folder)
+    assert v.suspension.corner("RR").layout.spring_on == "lower_wishbone"
+    assert v.suspension.axles["front"].heave_spring is not None
+    assert "rear.spring_on lower_wishbone: no rod in the table" in output
+
+
+def test_yaml_table_states_the_layout_too(tmp_path, example_ratios):
+    table = read_hardpoint_table(CAR / "hardpoints.csv")
+    points = {f"{c}.{role}": [float(v) / MM for v in p.xyz]
+              for (c, role), p in table.points.items()}
+    hp = tmp_path / "hp.yaml"
+    hp.write_text(yaml.safe_dump({"units": "mm", "max_offset_mm": 25, "axles": {
+        "front": {"rod_on": "lower_wishbone"},
+        "rear": {"rod_on": "upper_wishbone", "rocker_axis": [-1, 0, 0]}}, "points": points}))
+    assert read_hardpoint_table(hp).layout["rear"]["rocker_axis"].value == [-1.0, 0.0, 0.0]
+    folder, _ = _new(tmp_path, hp)
+    for name, ratio in _ratios(load_vehicle(folder)).items():
+        assert ratio == pytest.approx(example_ratios[name], abs=1e-6), name
+
+
+def test_table_and_suspension_yaml_disagreeing_is_an_error_naming_both(tmp_path):
+    folder = tmp_path / "car"
+    shutil.copytree(CAR, folder, ignore=shutil.ignore_patterns("*.py", "__pycache__"))
+    _table(folder / "hardpoints.csv", settings=("front.rod_on,upright",))
+    with pytest.raises(InputError) as err:
+        load_vehicle(folder)
+    message = str(err.value)
+    assert message.startswith(f"{folder / 'suspension.yaml'}:")
+    assert "axles.front.layout.rod_on: is 'lower_wishbone' but the hardpoint table states " \
+           f"front.rod_on = 'upright' ({folder / 'hardpoints.csv'}:5)" in message
+
+
+@pytest.mark.parametrize("row, message", [
+    ("front.rod_in,upright", "front.rod_in: unknown layout setting 'rod_in'"),
+    ("front.rod_on,rocker", "front.rod_on: must be one of upright, lower_wishbone, "
+                            "upper_wishbone, got rocker"),
+    ("rear.rocker_axis,1,0", "rear.rocker_axis: a direction needs three numbers"),
+    ("rear.rocker_axis,0,0,0", "rear.rocker_axis: a direction [x, y, z] must not be zero"),
+    ("front.tyre_radius_mm,x", "front.tyre_radius_mm: not a number: 'x'"),
+])
+def test_bad_layout_rows_name_file_line_and_field(tmp_path, row, message):
+    hp = _table(tmp_path / "hp.csv", settings=(row,))
+    with pytest.raises(InputError) as err:
+        read_hardpoint_table(hp)
+    assert str(err.value).startswith(f"{hp}:5: {message}"), str(err.value)

@@ -34,3 +34,9 @@ class SolverError(RuntimeError):
 class UserFunctionError(RuntimeError):
     """An exception inside a Python function called by the multibody solver (a load, an
     offset, a drive): a bug or a bad input, not a divergence."""
+
+
+class LoadBalanceError(SolverError):
+    """A load case whose loads do not balance the chassis's own inertia (a lost or doubled
+    load): sum F + int b dm = 0 and the moments about the centre of mass fail to their
+    tolerance. Names the case and the nodes."""

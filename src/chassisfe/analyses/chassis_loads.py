@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..assembly.chassis import ChassisModel, build_chassis
-from ..assembly.loads import load_vector
+from ..assembly.loads import BALANCE_TOLERANCE, load_vector
 from ..fe.inertia_relief import inertia_relief
 from ..fe.mesh import MeshOptions
 from ..model.loadcases import LoadCase
@@ -58,6 +58,22 @@ def solve(chassis: ChassisModel, cases: list[LoadCase]) -> ChassisLoadResponse:
                                np.linalg.norm(resultant[:3], axis=0) / largest,
                                np.linalg.norm(resultant[3:], axis=0) / (largest * size),
                                sol.acceleration)
+
+
+def unbalance_notes(response: ChassisLoadResponse, tolerance: float = BALANCE_TOLERANCE
+                    ) -> list[str]:
+    """One line per case whose loads leave more than ``tolerance`` unbalanced (a hand-written
+    case: inertia relief takes the rest, as an acceleration of the chassis)."""
+    out = []
+    for k, case in enumerate(response.cases):
+        f, m = response.force_unbalance[k], response.moment_unbalance[k]
+        if f > tolerance or m > tolerance:
+            a = response.acceleration[:, k]
+            out.append(f"load case {case.name!r} is not balanced: {f:.2e} of its largest "
+                       f"nodal load in force, {m:.2e} in moment; inertia relief adds "
+                       f"({a[0]:.3g}, {a[1]:.3g}, {a[2]:.3g}) m/s^2 and ({a[3]:.3g}, "
+                       f"{a[4]:.3g}, {a[5]:.3g}) rad/s^2 to take it")
+    return out
 
 
 def run(vehicle: Vehicle, cases: list[LoadCase], mesh: MeshOptions = MeshOptions()

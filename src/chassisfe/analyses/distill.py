@@ -18,9 +18,18 @@ multibody vehicle it ran on (``result.vehicle_mbd``), after the run:
    gravity. The speed drive (Table 6.2) pushes on the chassis frame's translation, a
    mass-proportional load: it enters as the acceleration a - F_drive / m (the source keeps
    both);
-3. the case solved on the **full FE chassis by inertia relief** (``analyses/chassis_loads``):
-   its strain energy and its unbalance, the resultant over the largest pickup load (force) and
-   over that load times the chassis's size (moment);
+   An off-frame pickup's load is named by its own node (``LF.CHASSIS.FUCAF``), which the FE
+   chassis ties to its tube or bracket; on the condensed chassis it acts at the frame node its
+   marker is anchored to, with the lever (``mbd/offframe.py``);
+3. **the balance**: the recorded frame acceleration balances the recorded loads only to the
+   multibody solver's tolerance (~3e-5 of the largest pickup load in force) and leaves out the
+   chassis's elastic inertia (up to ~8e-3 in moment); the case takes the rigid-body
+   acceleration that balances its loads exactly (``assembly/loads.balanced``, the recorded one
+   kept in ``source``), and what that correction took is the recorded unbalance
+   (``force_unbalance``, ``moment_unbalance``), refused above ``RECORDED_FORCE_LIMIT`` and
+   ``RECORDED_MOMENT_LIMIT`` (a lost or doubled pickup load) by :class:`LoadBalanceError`;
+   the case is then solved on the **full FE chassis by inertia relief**
+   (``analyses/chassis_loads``) for its strain energy;
 4. **the check**: the same case on the condensed chassis the FFRF body is built on (its K and
    M, inertia relief with its ``rigid_body_fields``), a load at a rigid marker spread as that
    marker spreads it (:meth:`CondensedSolver.load_vector`), compared with the FFRF body's own
@@ -44,6 +53,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 
+from ..assembly.loads import balanced
+from ..errors import LoadBalanceError
 from ..fe.coupling import distributing_coupling
 from ..mbd.flexible import nearby_mesh_nodes
 from ..mbd.vehicle import VehicleMBD
@@ -53,7 +64,31 @@ from .manoeuvre import ManoeuvreResult
 
 log = logging.getLogger(__name__)
 TOLERANCE = 0.05            # FFRF vs equivalent static, energy norm
-UNBALANCE_LIMIT = 0.01      # of the largest pickup load
+#: What a recorded instant's frame acceleration may leave unbalanced (of the largest pickup
+#: load; the moment over that load times the chassis's size) before the balancing
+#: acceleration takes it: the multibody solver's Newton tolerance leaves up to ~3e-5 in force;
+#: the chassis's elastic inertia, which the rigid frame's Euler equations leave out, up to
+#: ~9e-5 in moment on the examples' default bumps and ~2e-3 on the tests' coarse models (the
+#: off-frame pickups' lost lever was 4.6e-3 before they were recorded under their own names).
+#: A lost or doubled pickup load is far above the force limit.
+RECORDED_FORCE_LIMIT = 1e-4
+RECORDED_MOMENT_LIMIT = 2e-2
+
+
+def check_recorded_balance(case: LoadCase, before, pickups) -> None:
+    """A recorded case's unbalance within the limits above, or :class:`LoadBalanceError`
+    naming the case (its loads are then not those of one instant: a load lost or doubled)."""
+    largest = max((np.linalg.norm(np.asarray(v)[:3]) for n, v in case.loads.items()
+                   if n in pickups), default=0.0)
+    scale = before.largest_n / max(largest, 1e-300)
+    force, moment = before.force_share * scale, before.moment_share * scale
+    if force > RECORDED_FORCE_LIMIT or moment > RECORDED_MOMENT_LIMIT:
+        raise LoadBalanceError(f"load case {case.name!r}: the recorded loads and the frame's "
+                               f"acceleration leave {np.linalg.norm(before.force):.4g} N and "
+                               f"{np.linalg.norm(before.moment):.4g} N m ({force:.2e} and "
+                               f"{moment:.2e} of the largest pickup load, limits "
+                               f"{RECORDED_FORCE_LIMIT:g} and {RECORDED_MOMENT_LIMIT:g}): a "
+                               f"pickup's load is missing or counted twice")
 
 
 @dataclass
@@ -203,7 +238,12 @@ def load_parts_at(vm: VehicleMBD, ds, i: int, name: str, reasons=()):
         v = np.zeros(6)
         v[:len(value)] = value
         loads[node] = loads.get(node, np.zeros(6)) + v
-        parts.append((node, v, marker))
+        anchor = vm.layout.anchor(node) if node in vm.layout.owner else node
+        if anchor != node:   # an off-frame pickup: on the condensed chassis, at its marker's
+            arm = vm.layout.xyz[node] - vm.layout.xyz[anchor]     # node, with the lever
+            v = np.concatenate([v[:3], v[3:] + np.cross(arm, v[:3])])
+            marker = True
+        parts.append((anchor, v, marker))
     moments = ds["pickup_moment"].values[i]
     rigid = set(str(ds.attrs.get("rigid_pickups", "")).split())
     for k, p in enumerate(ds["pickup"].values):
@@ -339,11 +379,18 @@ def distill(result: ManoeuvreResult, label: str | None = None, extra_times=(),
     instants = critical_instants(vm, ds, extra_times)
     both = [load_parts_at(vm, ds, i, f"{label} t={ds['time'].values[i]:.4f}s", reasons)
             for i, reasons in instants]
-    cases = [c for c, _ in both]
+    chassis = vm.fe.bare_chassis.model
+    centre, M = chassis.centre_of_mass(), chassis.mass()
+    pickups = set(str(p) for p in ds["pickup"].values)
+    cases, recorded = [], []
+    for case, _ in both:
+        case, before = balanced(chassis, case, centre, M)
+        check_recorded_balance(case, before, pickups)
+        cases.append(case)
+        recorded.append(before)
     solver = CondensedSolver(vm)
     full = chassis_loads.solve(vm.fe.bare_chassis, cases) if cases else None
     out = []
-    pickups = set(str(p) for p in ds["pickup"].values)
     for k, ((i, reasons), case) in enumerate(zip(instants, cases)):
         q = ds["modal_q"].values[i]
         u_ffrf = solver.psi @ q
@@ -352,6 +399,7 @@ def distill(result: ManoeuvreResult, label: str | None = None, extra_times=(),
         largest_all = max(np.linalg.norm(v[:3]) for v in case.loads.values())
         largest = max(np.linalg.norm(v[:3]) for n, v in case.loads.items() if n in pickups)
         scale = largest_all / largest
+        before = recorded[k]
         out.append(DistilledCase(
             case, float(ds["time"].values[i]), list(reasons),
             ffrf_energy_j=solver.energy(u_ffrf), static_energy_j=solver.energy(u_s),
@@ -360,8 +408,8 @@ def distill(result: ManoeuvreResult, label: str | None = None, extra_times=(),
             ffrf_vs_static=solver.relative(u_ffrf, u_s),
             ffrf_vs_basis_static=solver.relative(u_ffrf, u_b),
             basis_truncation=solver.relative(u_b, u_s),
-            force_unbalance=float(full.force_unbalance[k] * scale),
-            moment_unbalance=float(full.moment_unbalance[k] * scale),
+            force_unbalance=float(before.force_share * scale),
+            moment_unbalance=float(before.moment_share * scale),
             largest_pickup_n=float(largest), tolerance=tolerance))
         log.info("%s: FFRF vs static %.3f (dynamic %.3f, truncation %.3f), unbalance %.2e",
                  case.name, out[-1].ffrf_vs_static, out[-1].ffrf_vs_basis_static,

@@ -27,6 +27,8 @@ from typing import Callable
 
 import numpy as np
 
+from ..assembly.chassis import build_chassis
+from ..assembly.loads import require_balance
 from ..errors import InputError
 from ..fe.mesh import MeshOptions
 from ..fe.solvers import one_blas_thread
@@ -221,6 +223,7 @@ class LoadsResult:
     response: chassis_loads.ChassisLoadResponse
     tasks: list[TaskResult] = field(default_factory=list)
     batch_wall_s: float = 0.0
+    held_by: dict[str, str] = field(default_factory=dict)   # off-frame pickup -> its tie
 
     @property
     def distilled(self) -> list[Distilled]:
@@ -242,7 +245,8 @@ class LoadsResult:
             for k, comp in enumerate(COMPONENTS):
                 hi, lo = int(np.argmax(f[:, k])), int(np.argmin(f[:, k]))
                 (hm, ht), (lm, lt) = self._where(self.cases[hi]), self._where(self.cases[lo])
-                rows.append({"node": node, "component": comp,
+                rows.append({"node": node, "held_by": self.held_by.get(node, "frame node"),
+                             "component": comp,
                              "max_n": float(f[hi, k]), "max_case": self.cases[hi].name,
                              "max_manoeuvre": hm, "max_time_s": ht,
                              "min_n": float(f[lo, k]), "min_case": self.cases[lo].name,
@@ -278,8 +282,12 @@ def run(vehicle: Vehicle, states=STANDARD_STATES, mesh: MeshOptions = MeshOption
         if t.ok:
             cases += [replace(c.case, source={**c.case.source, "label": t.task.label})
                       for c in t.distilled.cases]
-    response = chassis_loads.run(vehicle, cases, mesh)
-    return LoadsResult(vehicle.name, vehicle.variant, cases, qs, response, done, wall)
+    chassis = build_chassis(vehicle, mesh)
+    require_balance(chassis.model, cases, chassis.model.centre_of_mass())   # the invariant
+    response = chassis_loads.solve(chassis, cases)
+    held = {name: how.describe() for c in vehicle.require_suspension().corners
+            for name, (_, how) in c.off_frame_points().items()}
+    return LoadsResult(vehicle.name, vehicle.variant, cases, qs, response, done, wall, held)
 
 
 __all__ = ["MANOEUVRES", "LoadsResult", "Task", "TaskResult", "make_tasks",

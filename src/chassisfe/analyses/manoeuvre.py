@@ -195,7 +195,7 @@ def simulate(vehicle: Vehicle, manoeuvre: Manoeuvre, model: ModelOptions = Model
     log.info("multibody model of %s (%s) built in %.1f s", vehicle.name, vehicle.variant,
              t_build)
     bulk = bulkhead_nodes(vehicle)
-    nodes = tuple(dict.fromkeys(bulk + vm.layout.pickups()))
+    nodes = tuple(dict.fromkeys(bulk + vm.layout.anchors()))
     record = run_manoeuvre(vm, manoeuvre, nodes=nodes, progress=progress)
     record.dataset.attrs.update(vehicle=vehicle.name, variant=vehicle.variant,
                                 bulkhead_nodes=" ".join(bulk))

@@ -16,10 +16,15 @@ and yaw, ``fe/inertia_relief.py``), reported as a yaw acceleration.
 
 The design load case is then what the bare chassis needs (``model/loadcases.LoadCase``): the
 forces and moments the suspension, the driver and the engine put on each chassis node, from the
-chassis's own equilibrium in the constraint-reduced sense, T_c^T (K_c u_c - M_c b) (chassis
-elements only, T_c the chassis's own constraints, so the ties of its panels stay internal),
-and its rigid-body acceleration. Every other chassis node carries nothing: the largest force
-there is reported (``stray_n``) as the check of the recovery.
+chassis's own equilibrium, K_c u_c - M_c b - C_c^T lambda_c (chassis elements only, less the
+forces of the chassis's own constraints, recovered with every constraint force of the vehicle
+from its residual, ``fe/reactions.py``): the ties of its panels stay internal, and a pickup
+tied to a tube or bracketed to a node carries its load at its own node (the tie takes it on to
+the tube), and its rigid-body acceleration. Two invariants are enforced, not reported: every
+other chassis node carries nothing (the largest force there, ``stray_n``, below 1e-6 of the
+largest pickup load), and every case balances the chassis's inertia (forces, and moments
+about its centre of mass, to 1e-6: ``assembly/loads.require_balance``); either failing is a
+:class:`LoadBalanceError` naming the state and the nodes.
 """
 
 from __future__ import annotations
@@ -29,11 +34,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..assembly.loads import require_balance
 from ..assembly.vehicle import VehicleModel, build_vehicle_model
-from ..errors import InputError
+from ..errors import InputError, LoadBalanceError
 from ..fe.discrete import SpringBlock
 from ..fe.dofs import DOFS_PER_NODE
 from ..fe.inertia_relief import inertia_relief
+from ..fe.reactions import multipliers
 from ..fe.mesh import MeshOptions
 from ..model.loadcases import GRAVITY_SAE, STANDARD_STATES, AccelerationState, LoadCase
 from ..model.vehicle import Vehicle
@@ -42,6 +49,7 @@ log = logging.getLogger(__name__)
 ITERATIONS = 30
 ROAD_RATE = 1e10           # N/m: the road under a contact patch (the tyre is 1.2e5 N/m)
 TOLERANCE = 1e-9           # relative change of the vertical loads between iterations
+STRAY_TOLERANCE = 1e-6     # of the largest pickup load: the most a free chassis node may carry
 
 
 @dataclass
@@ -111,18 +119,26 @@ def solve_state(vm: VehicleModel, state: AccelerationState) -> QuasiStaticCase:
                          field="states")
     tyre = {c: np.array([share[k] * horizontal[0], share[k] * horizontal[1], -fz[k]])
             for k, c in enumerate(vm.corners)}
-    case, stray = chassis_load_case(vm, sol.u, b, sol.acceleration, com, state)
+    case, stray = chassis_load_case(vm, model, K, F, sol, b, com, state)
     return QuasiStaticCase(state, tyre, {c: float(f) for c, f in zip(vm.corners, fz)},
                            sol.acceleration, case, stray, it, sol.u)
 
 
-def chassis_load_case(vm: VehicleModel, u: np.ndarray, b: np.ndarray, inplane, com,
+def chassis_load_case(vm: VehicleModel, model, K, F, sol, b: np.ndarray, com,
                       state: AccelerationState):
     """The chassis's loads at its nodes from its own equilibrium (module docstring), and the
-    largest force at a node that should carry none."""
-    bare, Kc, Mc, redc = _chassis_parts(vm)
+    largest force at a node that should carry none. ``model``, ``K`` and ``F`` are the
+    vehicle model, its stiffness and the load ``sol`` (an inertia-relief solution on x, y
+    and yaw) answers.
+
+    The chassis's own constraints (the ties and brackets of its off-frame pickups, its
+    panels' ties) are internal: their forces, recovered with every other constraint's from
+    the vehicle's residual (``fe/reactions.py``), are taken out of the chassis elements'
+    K_c u_c - M_c b, so a pickup tied to a tube carries its load at its own node."""
+    bare, Kc, Mc, _ = _chassis_parts(vm)
     n = bare.n_dof
     ch_com = bare.centre_of_mass()
+    inplane = sol.acceleration
     # the chassis's rigid-body motion: the state's acceleration and the in-plane correction
     # inertia relief found (x, y and a yaw acceleration about the car's centre of mass)
     accel = np.asarray(state.acceleration) + np.array([inplane[0], inplane[1], 0.0])
@@ -131,20 +147,29 @@ def chassis_load_case(vm: VehicleModel, u: np.ndarray, b: np.ndarray, inplane, c
     case = LoadCase(state.name, {}, tuple(accel), tuple(yaw), source={
         "kind": "quasi-static", "ax_m_per_s2": state.ax, "ay_m_per_s2": state.ay,
         "nz": state.nz})
+    R3 = model.rigid_body_fields(about=com)[:, [0, 1, 5]]
+    residual = K @ sol.u - (F - model.mass() @ (R3 @ inplane))
+    C = model.constraints.matrix(model.n_dof)
+    lam = multipliers(C, residual)
+    own = len(bare.constraints)
+    internal = C[:own].T @ lam[:own]
     U = np.zeros((bare.n_nodes, DOFS_PER_NODE))
     U[:, :3] = case.body_load(bare.xyz, ch_com)
-    f = redc.T.T @ (Kc @ u[:n] - Mc @ U.ravel())     # the chassis's equilibrium, reduced
-    nodal = np.zeros(n)
-    nodal[redc.masters] = f
-    nodal = nodal.reshape(-1, DOFS_PER_NODE)
-    nodal[np.abs(nodal) < 1e-9 * np.abs(nodal).max()] = 0.0    # round-off, not a load
+    nodal = (Kc @ sol.u[:n] - Mc @ U.ravel() - internal[:n]).reshape(-1, DOFS_PER_NODE)
     loaded = set(vm.chassis_attachments())
-    loads, stray = {}, 0.0
-    for i, label in enumerate(bare.labels):
-        if label in loaded:
-            loads[label] = tuple(float(x) for x in nodal[i])
-        else:
-            stray = max(stray, float(np.linalg.norm(nodal[i, :3])))
+    free = np.array([label not in loaded for label in bare.labels])
+    force = np.linalg.norm(nodal[:, :3], axis=1)
+    largest = float(force[~free].max(initial=0.0))
+    stray = float(force[free].max(initial=0.0))
+    if stray > STRAY_TOLERANCE * largest:
+        worst = np.flatnonzero(free & (force > STRAY_TOLERANCE * largest))
+        names = ", ".join(f"{bare.labels[i]} {force[i]:.3g} N" for i in worst[:5])
+        raise LoadBalanceError(f"state {state.name!r}: chassis nodes nothing acts on carry "
+                               f"load ({names}; the largest pickup load is {largest:.4g} N): "
+                               f"a pickup's load is not where its connector acts")
+    nodal[np.abs(nodal) < 1e-9 * np.abs(nodal).max()] = 0.0    # round-off, not a load
+    loads = {label: tuple(float(x) for x in nodal[i])
+             for i, label in enumerate(bare.labels) if label in loaded}
     return LoadCase(case.name, loads, case.acceleration, case.angular_acceleration,
                     source=case.source), stray
 
@@ -154,6 +179,8 @@ def run(vehicle: Vehicle, states=STANDARD_STATES, mesh: MeshOptions = MeshOption
     """Every state of ``states`` on the vehicle with its driver and engine (module docstring)."""
     vm = build_vehicle_model(vehicle, mesh=mesh, occupants=True)
     cases = [solve_state(vm, s) for s in states]
+    bare = vm.bare_chassis.model
+    require_balance(bare, [c.load_case for c in cases], bare.centre_of_mass())
     for c in cases:
         log.info("%s: wheel loads %s N, %d iterations", c.state.name,
                  ", ".join(f"{k} {v:.0f}" for k, v in c.wheel_load.items()), c.iterations)

@@ -230,8 +230,9 @@ def check_tubes(vehicle: Vehicle, response: chassis_loads.ChassisLoadResponse,
             continue
         mat = frame.materials[member.material or frame.default_material]
         if mat.yield_strength is None:
-            raise InputError(f"material {mat.name!r} has no yield strength: give yield_mpa "
-                             "(and welded_yield_mpa) in vehicle.yaml", field="materials")
+            raise InputError(f"material {mat.name!r} has no yield strength: give it in "
+                             f"vehicle.yaml, allowables: {{{mat.name}: {{yield_mpa: ..., "
+                             "welded_yield_mpa: ...}} (docs/vehicle-format.md)", field="materials")
         elements = np.flatnonzero(block.member_of == m)
         f = np.moveaxis(forces[elements], -1, 0)                       # (nc, ne_m, 2, 6)
         od, wall = section.dims

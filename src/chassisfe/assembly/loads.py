@@ -5,9 +5,11 @@ rigid-body motion on its own mass, F = M U with U the field b(r) at every node's
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, LoadBalanceError
 from ..fe.dofs import DOFS_PER_NODE
 from ..fe.model import FEModel
 from ..model.loadcases import LoadCase
@@ -38,3 +40,88 @@ def load_vector(model: FEModel, case: LoadCase, centre, mass=None) -> np.ndarray
     consistent mass matrix, assembled here if not given)."""
     M = model.mass() if mass is None else mass
     return nodal_loads(model, case) + M @ body_field(model, case, centre)
+
+
+#: The balance a load case that comes from a model must meet: the resultant force, and the
+#: resultant moment over the chassis's size, within this share of its largest nodal force.
+BALANCE_TOLERANCE = 1e-6
+
+
+@dataclass(frozen=True)
+class Balance:
+    """The resultant of a case's loads and body load on the chassis: ``force`` (N) and
+    ``moment`` (N m, about ``centre``), against ``largest_n`` (the largest nodal force) and
+    ``size_m`` (the chassis's largest extent)."""
+
+    case: str
+    force: np.ndarray
+    moment: np.ndarray
+    largest_n: float
+    size_m: float
+
+    @property
+    def force_share(self) -> float:
+        return float(np.linalg.norm(self.force)) / max(self.largest_n, 1e-300)
+
+    @property
+    def moment_share(self) -> float:
+        return float(np.linalg.norm(self.moment)) / max(self.largest_n * self.size_m, 1e-300)
+
+    def holds(self, tolerance: float = BALANCE_TOLERANCE) -> bool:
+        return self.force_share <= tolerance and self.moment_share <= tolerance
+
+    def describe(self) -> str:
+        f, m = self.force, self.moment
+        return (f"the loads and the chassis's inertia leave {np.linalg.norm(f):.4g} N "
+                f"({f[0]:.4g}, {f[1]:.4g}, {f[2]:.4g}) and {np.linalg.norm(m):.4g} N m about "
+                f"the centre of mass ({self.force_share:.2e} and {self.moment_share:.2e} of "
+                f"the largest nodal load {self.largest_n:.4g} N)")
+
+
+def balance(model: FEModel, case: LoadCase, centre, mass=None) -> Balance:
+    """Sum F + M b over the chassis, forces and moments about ``centre`` (the rigid-body
+    fields' work on the load vector, R^T F)."""
+    R = model.rigid_body_fields(about=centre)
+    resultant = R.T @ load_vector(model, case, centre, mass)
+    largest = max((float(np.linalg.norm(np.asarray(v)[:3])) for v in case.loads.values()),
+                  default=0.0)
+    return Balance(case.name, resultant[:3], resultant[3:], largest,
+                   float(np.ptp(model.xyz, axis=0).max()))
+
+
+def require_balance(model: FEModel, cases, centre, mass=None,
+                    tolerance: float = BALANCE_TOLERANCE) -> list[Balance]:
+    """Every case balanced to ``tolerance``, or :class:`LoadBalanceError` naming the first
+    case that is not and its most loaded nodes."""
+    M = model.mass() if mass is None else mass
+    out = [balance(model, c, centre, M) for c in cases]
+    for case, b in zip(cases, out):
+        if not b.holds(tolerance):
+            top = sorted(case.loads, key=lambda n: -np.linalg.norm(np.asarray(case.loads[n])[:3]))
+            raise LoadBalanceError(f"load case {case.name!r}: {b.describe()}; above "
+                                   f"{tolerance:g}: a load is missing or counted twice "
+                                   f"(largest at {', '.join(top[:4]) or 'no node'})")
+    return out
+
+
+def balanced(model: FEModel, case: LoadCase, centre, mass=None) -> tuple[LoadCase, Balance]:
+    """``case`` with the rigid-body acceleration of the chassis (a, alpha about ``centre``)
+    that its loads give it exactly: the x = (da, dalpha) with R^T (F - M R_t x) = 0, R_t the
+    rigid-body fields' translations (the body load acts on the translational DOFs). For a
+    case recorded from a multibody run, whose frame acceleration balances its loads only to
+    the solver's tolerance and without the chassis's elastic inertia; returns the case and
+    the :class:`Balance` it had before (what the correction took)."""
+    M = model.mass() if mass is None else mass
+    before = balance(model, case, centre, M)
+    R = model.rigid_body_fields(about=centre)
+    Rt = R.reshape(model.n_nodes, DOFS_PER_NODE, 6).copy()
+    Rt[:, 3:, :] = 0.0
+    x = np.linalg.solve(R.T @ (M @ Rt.reshape(-1, 6)),
+                        np.concatenate([before.force, before.moment]))
+    a = np.asarray(case.acceleration) + x[:3]
+    alpha = np.asarray(case.angular_acceleration) + x[3:]
+    out = LoadCase(case.name, case.loads, tuple(float(v) for v in a),
+                   tuple(float(v) for v in alpha), case.angular_velocity, case.gravity,
+                   {**case.source, "recorded_acceleration": list(case.acceleration),
+                    "recorded_angular_acceleration": list(case.angular_acceleration)})
+    return out, before

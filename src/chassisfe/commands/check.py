@@ -8,6 +8,7 @@ import typer
 
 from ..analyses import roll_stiffness
 from ..io.outdir import staged_output
+from ..io.plausible import size_line
 from ..io.vehicle_folder import load_vehicle
 from ..report.check import write_check, write_roll_stiffness
 from ._common import say, step, user_errors
@@ -35,7 +36,8 @@ def register(app: typer.Typer) -> None:
                 s = vehicle.suspension       # the FE needs the members' sections
                 rolls = (write_roll_stiffness(stage, roll_stiffness.run(
                     vehicle, fe=s.members is not None)) if s is not None else [])
-            say(f"  {vehicle.name}: {summary['nodes']} nodes, {summary['members']} members, "
+            say(f"  {vehicle.name}: {size_line(vehicle)}; {summary['nodes']} nodes, "
+                f"{summary['members']} members, "
                 f"{summary['pickups']} pickups ({summary['off_frame_nodes']} off the frame's "
                 f"nodes); variants {', '.join(vehicle.variant_names())}; results in {out}")
             for r in rolls:

@@ -48,3 +48,5 @@ def register(app: typer.Typer) -> None:
                 f"{', '.join(made['corners'])}, rack on {', '.join(made['rack']) or '-'}; "
                 f"edit {folder / 'suspension.yaml'} (its placeholders: the list at its "
                 f"top), then chassisfe check {folder}")
+            for line in made["layout"]:
+                say(f"  {line}")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from ..analyses import esl, optimise, quasi_static
+from ..analyses import chassis_loads, esl, optimise, quasi_static
 from ..analyses.loads import make_tasks, model_overrides
 from ..errors import InputError
 from ..fe.mesh import MeshOptions
@@ -75,8 +75,12 @@ def register(app: typer.Typer) -> None:
                 design_file = design if design is not None else Path(example) / "design.yaml"
                 spec = load_design(design_file, vehicle.frame,
                                    [p.name for p in vehicle.panels])
-                cases = (load_loadcases(loads, vehicle.frame.names) if loads is not None
+                cases = (load_loadcases(loads, vehicle.chassis_node_names()) if loads is not None
                          else [c.load_case for c in quasi_static.run(vehicle).cases])
+                if loads is not None and cases:
+                    for note in chassis_loads.unbalance_notes(chassis_loads.run(vehicle, cases)):
+                        console.print(f"  warning: {loads}: {note}", highlight=False,
+                                      markup=False)
             with step(f"optimising {len(spec.groups)} gauges and {len(spec.panel_groups)} "
                       f"layups under {len(cases) + 1} load cases"):
                 if refresh_loads:

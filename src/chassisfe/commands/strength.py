@@ -8,7 +8,7 @@ from typing import Optional
 
 import typer
 
-from ..analyses import quasi_static, strength, twist
+from ..analyses import chassis_loads, quasi_static, strength, twist
 from ..errors import InputError
 from ..fe.failure import CRITERIA
 from ..fe.mesh import MeshOptions
@@ -63,7 +63,7 @@ def register(app: typer.Typer) -> None:
                 vehicle = select(load_any(example, nodes, lines, units, material, abaqus,
                                           stations, hardpoints), variant)
                 if loads is not None:
-                    cases = load_loadcases(loads, vehicle.frame.names)
+                    cases = load_loadcases(loads, vehicle.chassis_node_names())
                 elif vehicle.suspension is not None:
                     cases = [c.load_case for c in quasi_static.run(vehicle, mesh=mesh).cases]
                 else:     # a bare frame: no suspension for the standard states
@@ -74,6 +74,10 @@ def register(app: typer.Typer) -> None:
             with step(f"{len(cases)} load cases on the chassis by inertia relief"):
                 result = strength.run(vehicle, cases, mesh, effective_length,
                                       criterion=criterion, panel_buckling=panel_buckling)
+            if loads is not None:
+                for note in chassis_loads.unbalance_notes(result.response):
+                    console.print(f"  warning: {loads}: {note}", highlight=False,
+                                  markup=False)
             with step(f"writing {out}"), staged_output(out) as stage:
                 summary = write_strength(stage, result, vehicle, command_line())
                 build_report(stage, vehicle)

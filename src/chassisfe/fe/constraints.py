@@ -207,6 +207,18 @@ class Constraints:
     def __len__(self):
         return len(self._rows)
 
+    def matrix(self, n_dof: int, rows: slice = slice(None)) -> sp.csr_matrix:
+        """The equations as they were written (terms on rigid-body nodes not rewritten on
+        their masters), one row each: the C of C u = r whose transpose carries the
+        constraint forces (fe/reactions.py)."""
+        chosen = self._rows[rows]
+        if not chosen:
+            return sp.csr_matrix((0, n_dof))
+        i = np.concatenate([np.full(len(r[0]), k) for k, r in enumerate(chosen)])
+        j = np.concatenate([r[0] for r in chosen])
+        v = np.concatenate([r[1] for r in chosen])
+        return sp.csr_matrix((v, (i, j)), shape=(len(chosen), n_dof))
+
     def _assign_slaves(self, equations) -> np.ndarray:
         """One distinct slave DOF per equation: single-choice equations (supports) first,
         then those with a declared slave, then by fewest candidates; a DOF that two

@@ -13,21 +13,26 @@ from ..model.layout import MIRROR_TOL, RULE, derive_corners, derive_stations
 from ..model.vehicle import Corner, Vehicle
 from .abaqus_input import read_abaqus
 from .hardpoint_table import corner_points, read_hardpoint_table
+from .plausible import frame_warnings
 from .vehicle_folder import load_frame, load_layout
 
 
 def read_frame(nodes: Path | None, lines: Path | None, abaqus: Path | None, units: str,
                material: str = "steel") -> tuple[Frame, str]:
     """The frame of ``--nodes/--lines`` (Appendix B) or ``--abaqus`` and the file it came
-    from; exactly one of the two must be given."""
+    from; exactly one of the two must be given. An implausible size or mass (a unit mismatch
+    suspected) is logged as a warning (io/plausible.py)."""
     if abaqus is not None:
         if nodes is not None or lines is not None:
             raise InputError("give --abaqus or --nodes/--lines, not both", field="--abaqus")
-        return read_abaqus(abaqus, units).frame, str(abaqus)
-    if nodes is None or lines is None:
+        frame, source = read_abaqus(abaqus, units).frame, str(abaqus)
+    elif nodes is None or lines is None:
         raise InputError("give both --nodes and --lines (or --abaqus)",
                          field="--lines" if lines is None else "--nodes")
-    return load_frame(Path(nodes), Path(lines), units, material), str(nodes)
+    else:
+        frame, source = load_frame(Path(nodes), Path(lines), units, material), str(nodes)
+    frame_warnings(frame, units, source)     # logged: size and mass, a unit mismatch
+    return frame, source
 
 
 def table_corners(path: Path, frame: Frame) -> dict[str, Corner]:

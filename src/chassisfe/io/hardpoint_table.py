@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import csv
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping
 
@@ -39,6 +39,7 @@ from ..errors import InputError
 from ..model.layouts import CornerLayout
 from ..model.suspension import AXLE_PREFIX, HARDPOINTS, Attachment, hardpoint_name
 from ..units import LENGTH
+from .table_layout import SETTINGS, Stated, parse_setting, setting_key
 from .yaml_doc import (COORDINATE_LIMIT_M, YamlDoc, check_number, coordinate, mapping, number,
                        read_input, text, units as unit_factor)
 
@@ -105,6 +106,8 @@ class HardpointTable:
     file: str
     points: Mapping[tuple[str, str], TablePoint]      # (corner, role) -> point
     max_offset: float
+    layout: Mapping[str, Mapping[str, Stated]] = field(default_factory=dict)
+    """What the table states per axle (io/table_layout.py): axle -> setting -> Stated."""
 
     def corners(self) -> tuple[str, ...]:
         return tuple(c for c in CORNERS if any(k[0] == c for k in self.points))
@@ -115,6 +118,13 @@ class HardpointTable:
 
 def _normal(name: str) -> str:
     return re.sub(r"[\s.\-_]+", "_", name.strip().upper()).strip("_")
+
+
+def _is_setting(key: str) -> bool:
+    """A ``front.rod_on`` layout row (io/table_layout.py), not a point's name."""
+    axle_key = setting_key(key)
+    return axle_key is not None and (axle_key[1] in SETTINGS
+                                     or _normal(axle_key[1]) not in ROLE_OF)
 
 
 def parse_name(name: str, file: str, line: int, field: str) -> tuple[list[str], str, bool]:
@@ -172,12 +182,16 @@ def _csv_table(path: Path) -> HardpointTable:
         except csv.Error as e:
             raise InputError(f"not a CSV row: {e}", file=file, line=n, field="row") from None
         rows.append((n, cells))
-    settings, k = {}, 0
-    while k < len(rows) and rows[k][1][0].lower() in ("units", "max_offset_mm"):
+    settings, stated, k = {}, {}, 0
+    while k < len(rows) and (rows[k][1][0].lower() in ("units", "max_offset_mm")
+                             or _is_setting(rows[k][1][0])):
         n, cells = rows[k]
         if len(cells) < 2 or not cells[1]:
             raise InputError(f"{cells[0]} needs a value", file=file, line=n, field=cells[0])
-        settings[cells[0].lower()] = (cells[1], n)
+        if _is_setting(cells[0]):
+            parse_setting(cells[0], cells[1:], file, n, stated)
+        else:
+            settings[cells[0].lower()] = (cells[1], n)
         k += 1
     if "units" not in settings:
         raise InputError("the unit is not given: start the table with a row 'units,mm' (or "
@@ -211,12 +225,13 @@ def _csv_table(path: Path) -> HardpointTable:
                for axis, c in zip("xyz", cells[1:4])]
         attach = cells[4] if len(cells) > 4 else ""
         _add(points, file, name, xyz, attach, n, name)
-    return HardpointTable(file, points, offset)
+    return HardpointTable(file, points, offset, stated)
 
 
 def _yaml_table(path: Path) -> HardpointTable:
     doc = YamlDoc.load(path)
-    top = mapping(doc, doc.data, (), ("units", "max_offset_mm", "points"), ("units", "points"))
+    top = mapping(doc, doc.data, (), ("units", "max_offset_mm", "axles", "points"),
+                  ("units", "points"))
     scale = unit_factor(doc, top["units"])
     offset = (number(doc, top["max_offset_mm"], ("max_offset_mm",)) * 1e-3
               if "max_offset_mm" in top else DEFAULT_MAX_OFFSET)
@@ -232,7 +247,15 @@ def _yaml_table(path: Path) -> HardpointTable:
             where_xyz = where
         xyz = coordinate(doc, value, where_xyz, scale)
         _add(points, doc.file, str(name), xyz, attach, doc.line(where), f"points.{name}")
-    return HardpointTable(doc.file, points, offset)
+    stated: dict = {}
+    for axle, spec in mapping(doc, top.get("axles") or {}, ("axles",)).items():
+        for key, value in mapping(doc, spec or {}, ("axles", axle)).items():
+            name = f"{axle}.{key}"
+            if setting_key(name) is None:
+                raise doc.error(("axles", axle), "an axle is front or rear")
+            parse_setting(name, value if isinstance(value, list) else [value], doc.file,
+                          doc.line(("axles", axle, key)), stated)
+    return HardpointTable(doc.file, points, offset, stated)
 
 
 def read_hardpoint_table(path: str | Path) -> HardpointTable:

@@ -21,7 +21,8 @@ from ..model.layout import RULE, derive_stations
 from ..model.spider import spread
 from ..units import length_factor
 from .bare_frame import table_corners
-from .hardpoint_table import read_hardpoint_table
+from .hardpoint_table import HardpointTable, read_hardpoint_table
+from .starter_layout import axle_layout
 
 # Placeholders a team replaces with its own numbers (the fsae2012 example's, Table 3.2).
 AXLE_PLACEHOLDER = {
@@ -35,19 +36,17 @@ MEMBERS_PLACEHOLDER = {"control_arm": "625035", "pull_rod": "625049", "tie_rod":
                        "rack": "1000095"}
 
 
-def _axle_spec(roles: set[str]) -> dict:
-    """An axle's block: the placeholders and the layout the table's roles imply."""
+def _axle_spec(table: HardpointTable, axle: str) -> tuple[dict, list[str]]:
+    """An axle's block: the placeholders, and the layout the table states or implies
+    (io/starter_layout.py), with the notes of what was inferred."""
     spec = {k: (dict(v) if isinstance(v, dict) else v) for k, v in AXLE_PLACEHOLDER.items()}
-    if "PULLROD_UPRIGHT" not in roles and "SPRING_ROCKER" in roles:
-        spec["layout"] = {"spring_on": "lower_wishbone"}      # no rod: direct-acting
-    elif "ROCKER_MOUNT" not in roles and "ROCKER_AXIS" not in roles:
-        spec["layout"] = {"rocker_axis": [1.0, 0.0, 0.0]}     # the table gives no axis
-    if "ARB_LINK" in roles:
-        spec["anti_roll_bar"] = {"type": "T" if "ARB_JUNCTION" in roles else "U",
-                                 "rate_nm_per_deg": 3.0, "links_to": "rocker"}
-    if "HEAVE_SPRING" in roles:
-        spec["heave_spring"] = {"stiffness_n_per_mm": 30.0, "on": "rocker"}
-    return spec
+    keys, notes = axle_layout(table, axle)
+    if "tyre_radius_mm" in keys:
+        spec["tyre"]["radius_mm"] = keys.pop("tyre_radius_mm")
+    else:                                   # the table states it: the reader fills it in
+        del spec["tyre"]["radius_mm"]
+    spec.update(keys)
+    return spec, notes
 
 
 def write_starter(stage: Path, name: str, frame: Frame, frame_files: dict[str, Path],
@@ -76,10 +75,11 @@ def write_starter(stage: Path, name: str, frame: Frame, frame_files: dict[str, P
                                     "pickups": list(c.pickups)}
                            for c in corners.values()},
                "suspension": "suspension.yaml"}
-    axles = {}
+    axles, notes = {}, []
     for corner in table.corners():
-        roles = {role for (c, role) in table.points if c == corner}
-        axles.setdefault(table.axle(corner), _axle_spec(roles))
+        if table.axle(corner) not in axles:
+            axles[table.axle(corner)], more = _axle_spec(table, table.axle(corner))
+            notes += more
     suspension = {"hardpoints": Path(hardpoints).name, "axles": axles,
                   "members": MEMBERS_PLACEHOLDER}
     fronts = [c for c in table.corners() if table.axle(c) == "front"]
@@ -99,9 +99,10 @@ def write_starter(stage: Path, name: str, frame: Frame, frame_files: dict[str, P
             "# corners from the hardpoint table.\n")
     (stage / "vehicle.yaml").write_text(head + yaml.safe_dump(vehicle, sort_keys=False))
     (stage / "suspension.yaml").write_text(
-        "# Written by chassisfe new. EDIT the springs, tyres, masses, camber, the layout\n"
-        "# (rod_on, rocker_axis, anti_roll_bar, heave_spring: docs/own-car.md), the rack's\n"
+        "# Written by chassisfe new. EDIT the springs, tyres, masses, camber, the rack's\n"
         "# mounts (the frame nodes nearest the front tie rods' inner ends) and the sections.\n"
+        "# The layout: stated in the hardpoint table (docs/hardpoints.md) or inferred here:\n"
+        + "".join(f"#   {n}\n" for n in notes)
         + yaml.safe_dump(suspension, sort_keys=False))
     return {"stations": len(stations), "corners": tuple(corners),
-            "rack": suspension.get("rack", {}).get("mounts", [])}
+            "rack": suspension.get("rack", {}).get("mounts", []), "layout": notes}

@@ -21,7 +21,8 @@ from ..model.layouts import AntiRollBar, CornerLayout, HeaveSpring
 from ..model.suspension import (AXLE_PREFIX, HARDPOINTS, Axle, Corner, MemberSections, Rack,
                                 Suspension, Tyre, hardpoint_name)
 from ..units import length_factor
-from .hardpoint_table import corner_points, read_hardpoint_table
+from .hardpoint_table import HardpointTable, corner_points, read_hardpoint_table
+from .table_layout import fill
 from .yaml_doc import YamlDoc as _Doc
 from .yaml_doc import mapping as _mapping
 from .yaml_doc import number as _number
@@ -135,9 +136,12 @@ def _layout(doc: _Doc, v: dict, path: tuple) -> tuple[CornerLayout, AntiRollBar 
     return layout, bar, heave
 
 
-def _axle(doc: _Doc, name: str, value, path: tuple) -> Axle:
+def _axle(doc: _Doc, name: str, value, path: tuple,
+          table: HardpointTable | None = None) -> Axle:
     if name not in AXLE_PREFIX:
         raise doc.error(path, f"axle must be front or rear, got {name}")
+    if table is not None and table.layout.get(name) and isinstance(value, dict):
+        value = fill(doc, value, path, table.layout[name], table.file)
     v = _mapping(doc, value, path, ("spring", "tyre", "upright_mass_kg", "wheel_mass_kg",
                                     "camber_deg", "toe_deg", "layout", "anti_roll_bar",
                                     "heave_spring"), ("spring", "tyre"))
@@ -245,16 +249,20 @@ def _corner(doc: _Doc, name: str, value, path: tuple, factor: float, chassis,
     return Corner(name, axle, points, nodes, *angles, layout=layout)
 
 
-def _table_corners(doc: _Doc, top: dict, chassis_nodes, members,
-                   axles: Mapping[str, Axle]) -> tuple[Corner, ...]:
-    """The corners of ``hardpoints: TABLE`` (docs/hardpoints.md), camber and toe per axle."""
+def _table(doc: _Doc, top: dict) -> HardpointTable:
+    """The hardpoint table ``hardpoints: TABLE`` names (docs/hardpoints.md)."""
     name = top["hardpoints"]
     if not isinstance(name, str) or not name.strip():
         raise doc.error(("hardpoints",), "must name a hardpoint table (.csv or .yaml)")
     path = Path(doc.file).parent / name
     if not path.is_file():
         raise doc.error(("hardpoints",), f"file {name!r} not found")
-    table = read_hardpoint_table(path)
+    return read_hardpoint_table(path)
+
+
+def _table_corners(doc: _Doc, table: HardpointTable, top: dict, chassis_nodes, members,
+                   axles: Mapping[str, Axle]) -> tuple[Corner, ...]:
+    """The corners of the hardpoint table, camber and toe per axle."""
     if not members:
         raise doc.error(("hardpoints",), "a hardpoint table needs the frame's tubes")
     corners = []
@@ -302,14 +310,21 @@ def parse_suspension(text: str, chassis_nodes: Mapping[str, np.ndarray],
         factor = length_factor(str(unit))
     except InputError as e:
         raise doc.error(("units",), e.detail) from None
-    axles = {n: _axle(doc, n, a, ("axles", n))
+    table = _table(doc, top) if "hardpoints" in top else None
+    axles = {n: _axle(doc, n, a, ("axles", n), table)
              for n, a in _mapping(doc, top["axles"], ("axles",)).items()}
+    if table is not None:
+        for axle, stated in table.layout.items():
+            if axle not in axles:
+                s = next(iter(stated.values()))
+                raise InputError(f"the table states {s.key} but suspension.yaml defines no "
+                                 f"axle {axle}", file=table.file, line=s.line, field=s.key)
     rack = _rack(doc, top["rack"], ("rack",), chassis_nodes) if "rack" in top else None
     members_ = (_members(doc, top["members"], ("members",), rack is not None, sections or {})
                 if "members" in top else None)
     try:
         if "hardpoints" in top:
-            corners = _table_corners(doc, top, chassis_nodes, list(members), axles)
+            corners = _table_corners(doc, table, top, chassis_nodes, list(members), axles)
         else:
             corners = tuple(_corner(doc, n, c, ("corners", n), factor, chassis_nodes, axles)
                             for n, c in _mapping(doc, top["corners"], ("corners",)).items())

@@ -21,6 +21,7 @@ from .abaqus_input import read_abaqus
 from .appendix_b import read_lines, read_nodes
 from .material_card import load_material_card
 from .occupants_file import load_occupants
+from .plausible import vehicle_warnings
 from .panels_file import variant_panels
 from .suspension_file import load_suspension
 from .tyre_file import load_tyre
@@ -439,9 +440,11 @@ def load_vehicle(folder: str | Path) -> Vehicle:
     occupants = _occupants(doc, folder, frame, units, frames)
     tyre = (load_tyre(_file(doc, folder, spec["tyres"], "tyres"))
             if spec.get("tyres") is not None else None)
-    return Vehicle(str(spec.get("name", folder.name)), folder, frame, tuple(stations), corners,
-                   variants, "base", str(spec.get("description", "")), units, suspension, (),
-                   occupants, tyre)
+    vehicle = Vehicle(str(spec.get("name", folder.name)), folder, frame, tuple(stations),
+                      corners, variants, "base", str(spec.get("description", "")), units,
+                      suspension, (), occupants, tyre)
+    vehicle_warnings(vehicle, str(spec.get("abaqus") or spec["nodes"]))   # logged
+    return vehicle
 
 
 LAYOUT_KEYS = ("units", "stations", "corners")

@@ -93,19 +93,37 @@ class Layout:
     merged: frozenset[str]
     elastic_roots: dict[str, ElasticRoot] = field(default_factory=dict)
     alias: dict[str, str] = field(default_factory=dict)
+    off_frame: dict[str, str] = field(default_factory=dict)
 
     def body_of(self, node: str) -> str:
         return self.owner[node]
 
-    def anchor(self, node: str) -> str:
-        """The node a connector end sits on: a merged connector node is known by the node it
-        was merged with (the spring's chassis end by its chassis node)."""
+    def pickup(self, node: str) -> str:
+        """The chassis node a connector end acts on, as the FE model names it: a merged
+        connector node by the node it was merged with (the spring's chassis end by its
+        chassis node); an off-frame pickup by its own node (``LF.CHASSIS.FUCAF``), where the
+        records and load cases carry its force and moment."""
         return self.alias.get(node, node)
 
+    def anchor(self, node: str) -> str:
+        """The condensed chassis node a connector end's marker sits on: its :meth:`pickup`,
+        or for an off-frame pickup the frame node it is anchored to (``mbd/offframe.py``)."""
+        pickup = self.pickup(node)
+        return self.off_frame.get(pickup, pickup)
+
+    def connector(self, name: str) -> Connector:
+        """Connector ``name`` as the FE vehicle has it (its own end nodes; the multibody
+        model's copy names the nodes its markers sit on, ``vehicle.replace_nodes``)."""
+        return next(c for c in self.connectors if c.name == name)
+
     def pickups(self) -> tuple[str, ...]:
-        """The chassis nodes connectors act on, in connector order: each pickup by the node
-        its markers sit on (``anchor``: an off-frame pickup by its frame node, where the
-        records and load cases carry its force and moment), each once."""
+        """The chassis nodes connectors act on (:meth:`pickup`), in connector order, each
+        once."""
+        return tuple(dict.fromkeys(self.pickup(n) for n in self.chassis_nodes))
+
+    def anchors(self) -> tuple[str, ...]:
+        """The condensed chassis nodes the pickups' markers sit on (:meth:`anchor`), each
+        once."""
         return tuple(dict.fromkeys(self.anchor(n) for n in self.chassis_nodes))
 
 

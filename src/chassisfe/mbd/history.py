@@ -161,13 +161,14 @@ def attach_recorder(vm: VehicleMBD, nodes) -> Recorder:
     if vm.drive is not None:
         rec.add("drive", obj(vm.drive, out.Force))
     for name, mc in vm.connectors.items():
-        a, b = vm.layout.owner[mc.connector.node_a], vm.layout.owner[mc.connector.node_b]
+        own = vm.layout.connector(name)                # its FE end nodes
+        a, b = vm.layout.owner[own.node_a], vm.layout.owner[own.node_b]
         if CHASSIS not in (a, b):
             continue
         side = "a" if a == CHASSIS else "b"
-        pickup = vm.layout.anchor(mc.connector.node_a if side == "a" else mc.connector.node_b)
+        pickup = vm.layout.pickup(own.node_a if side == "a" else own.node_b)
         rec.pickup_connectors.setdefault(pickup, []).append((name, side))
-        arm = joint_point(vm, mc) - vm.layout.xyz[mc.connector.node_a]
+        arm = joint_point(vm, mc) - vm.layout.xyz[own.node_a]
         if mc.kind != "spring" and (mc.kind != "spherical" or mc.spring is not None
                                     or (side == "a" and np.linalg.norm(arm) > 1e-9)):
             rec.rigid_pickups.add(pickup)
@@ -273,7 +274,7 @@ def pickup_moments(rec: Recorder) -> dict[str, np.ndarray]:
             out[pickup] = total
     for pickup, items in rec.pickup_connectors.items():
         for name, side in items:
-            c = vm.connectors[name].connector
+            c = vm.layout.connector(name)
             if side != "a" or vm.connectors[name].kind == "spring":
                 continue
             arm = joint_point(vm, vm.connectors[name]) - vm.layout.xyz[c.node_a]
@@ -285,7 +286,7 @@ def pickup_moments(rec: Recorder) -> dict[str, np.ndarray]:
 
 def joint_point(vm: VehicleMBD, mc) -> np.ndarray:
     """Where a connector's markers sit (m): node b (``connectors.add_connector``)."""
-    return vm.layout.xyz[mc.connector.node_b]
+    return vm.layout.xyz[vm.layout.connector(mc.connector.name).node_b]
 
 
 def _joint_mask(mc) -> list[int]:
@@ -351,7 +352,8 @@ def _steer_hold_shares(vm):
     rack mounts (vehicle._add_steer_hold): half its force to each mount."""
     if vm.steer_hold is None:
         return []
-    mounts = [vm.layout.anchor(mc.connector.node_a) for mc in vm.connectors.values()
+    mounts = [vm.layout.pickup(vm.layout.connector(mc.connector.name).node_a)
+              for mc in vm.connectors.values()
               if mc.connector.type.name == "TRANSLATOR"
               and vm.layout.owner[mc.connector.node_b] == "RACK"]
     return [(m, 1.0 / len(mounts)) for m in mounts]
@@ -368,16 +370,16 @@ def pickup_forces_now(vm: VehicleMBD) -> dict[str, np.ndarray]:
     R = R.reshape(3, 3)
     out: dict[str, np.ndarray] = {}
     for mc in vm.connectors.values():
-        c = mc.connector
+        c = vm.layout.connector(mc.connector.name)
         a, b = vm.layout.owner[c.node_a], vm.layout.owner[c.node_b]
         if CHASSIS not in (a, b):
             continue
         if a == CHASSIS:
             f = -force_on_b(vm.mbs, mc)
-            pickup = vm.layout.anchor(c.node_a)
+            pickup = vm.layout.pickup(c.node_a)
         else:
             f = force_on_b(vm.mbs, mc, None)
-            pickup = vm.layout.anchor(c.node_b)
+            pickup = vm.layout.pickup(c.node_b)
         out[pickup] = out.get(pickup, np.zeros(3)) + f
     if vm.steer_hold is not None and vm.mbs.GetObjectParameter(vm.steer_hold, "activeConnector"):
         f1 = np.asarray(vm.mbs.GetObjectOutput(vm.steer_hold, exu.OutputVariableType.ForceLocal))

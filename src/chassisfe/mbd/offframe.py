@@ -6,6 +6,8 @@ the multibody model reduces. Here the connector end is anchored instead to the f
 holds on to (the bracket's node, or the nearer end of its tube: the rule of
 ``io.bare_frame.table_corners``): its marker is a rigid marker on that node's neighbourhood,
 offset to the pickup's own position (``Layout.anchor`` and ``FlexibleMount.rigid_marker``).
+The records and load cases still name the pickup's own node (``Layout.pickup``): its force
+acts at its position, and the FE chassis passes it on to the tube through the same tie.
 That is a rigid offset from the nearer tube end rather than the tube's interpolation: the
 local bending of the tube between its nodes under the pickup is left out.
 """
@@ -31,11 +33,8 @@ def anchor_off_frame_pickups(layout: Layout, suspension: Suspension,
             if name not in layout.owner:
                 continue
             node = how.node if how.kind == "bracket" else (how.a if how.xi <= 0.5 else how.b)
-            layout.alias[name] = node
+            layout.off_frame[name] = node
             layout.owner.setdefault(node, layout.owner[name])
             layout.xyz.setdefault(node, np.asarray(frame_xyz(node), dtype=float))
             out[name] = node
-    for key, target in layout.alias.items():    # connector nodes merged into such a pickup
-        if target in out:
-            layout.alias[key] = out[target]
     return out

@@ -164,7 +164,7 @@ def interface_nodes(layout: Layout, occupants: Occupants, options: MBDOptions) -
     if choice not in OCCUPANT_INTERFACES:
         raise InputError(f"occupant_interface must be one of {', '.join(OCCUPANT_INTERFACES)}, "
                          f"got {choice!r}", field="occupant_interface")
-    pickups = layout.pickups() if options.all_pickups else constrained_pickups(layout)
+    pickups = layout.anchors() if options.all_pickups else constrained_pickups(layout)
     extra = occupant_interface_nodes(occupants, coupling=choice == "nodes",
                                      mounts=options.all_pickups)
     return tuple(dict.fromkeys(tuple(pickups) + extra))

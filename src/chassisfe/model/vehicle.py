@@ -124,6 +124,14 @@ class Vehicle:
                              "suspension.yaml)", file=self.file, field="suspension")
         return self.suspension
 
+    def chassis_node_names(self) -> tuple[str, ...]:
+        """Every chassis node a load case may name: the frame's nodes and the synthetic nodes
+        of the suspension's pickups off them (``<corner>.CHASSIS.<name>``,
+        docs/hardpoints.md), which the chassis model ties to their tube or bracket."""
+        off = ([n for c in self.suspension.corners for n in c.off_frame_points()]
+               if self.suspension is not None else [])
+        return tuple(self.frame.names) + tuple(off)
+
     def without_occupants(self) -> "Vehicle":
         """The same vehicle with no driver and no engine: the bare chassis on its suspension,
         as the thesis modelled it (6.1)."""

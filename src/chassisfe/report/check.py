@@ -12,6 +12,7 @@ import numpy as np
 from ..model.layouts import ARM_BALL, ROCKER, UPRIGHT
 from ..model.suspension import HARDPOINTS, Corner, Suspension
 from ..model.vehicle import Vehicle
+from .stations_view import draw_stations
 from .vtk import write_frame_vtk
 
 # (from, to, kind) of the links every corner has; the layout adds the others (_corner_links)
@@ -149,6 +150,7 @@ def write_check(folder: Path, vehicle: Vehicle) -> dict:
                     ("tied", "rigid")) else "k")
                 if c.side < 0:
                     ax.text(*p, c.thesis_name(role), fontsize=5)
+    draw_stations(ax, vehicle)
     for body in vehicle.occupants.bodies:
         ax.scatter(*body.centre, s=60, marker="s", color="tab:cyan")
         ax.text(*body.centre, body.name, fontsize=7)

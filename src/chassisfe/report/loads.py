@@ -23,7 +23,7 @@ def write_loads(stage: Path, result, command: str = "") -> dict:
     stage = Path(stage)
     (stage / "loadcases.yaml").write_text(loadcases_text(result.cases))
     env = result.envelope()
-    header = ["node", "component", "max_n", "max_manoeuvre", "max_time_s", "max_case",
+    header = ["node", "held_by", "component", "max_n", "max_manoeuvre", "max_time_s", "max_case",
               "min_n", "min_manoeuvre", "min_time_s", "min_case"]
     rows = [[_cell(r[k]) for k in header] for r in env]
     write_csv(stage / "envelope.csv", header, rows)
