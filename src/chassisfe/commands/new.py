@@ -12,6 +12,7 @@ from ..errors import InputError
 from ..io.bare_frame import read_frame
 from ..io.outdir import staged_output
 from ..io.starter_folder import write_starter
+from ..io.yaml_doc import read_input
 from ..io.vehicle_folder import load_vehicle
 from ._common import abaqus_option, lines_option, nodes_option, say, step, units_option, \
     user_errors
@@ -37,6 +38,7 @@ def register(app: typer.Typer) -> None:
             if folder.is_dir() and any(folder.iterdir()) and not force:
                 raise InputError("exists and is not empty: give --force to replace it",
                                  file=str(folder), field="FOLDER")
+            read_input(hardpoints, "hardpoint table")   # missing, binary, not UTF-8: one line
             frame, _ = read_frame(nodes, lines, abaqus, units)
             files = {"abaqus": abaqus} if abaqus is not None else {"nodes": nodes,
                                                                    "lines": lines}

@@ -25,7 +25,7 @@ from ..errors import InputError
 from ..model.testlog import (DIRECTIONS, DYNAMIC, QUANTITIES, TEST_KINDS, ChannelMap,
                              ChannelSpec, TestSpec)
 from .logger_csv import si
-from .yaml_doc import YamlDoc, mapping, number, text
+from .yaml_doc import YamlDoc, mapping, number, read_input, text
 
 CHANNEL_FIELDS = ("quantity", "corner", "axis", "node", "position", "position_mm", "member",
                   "angle_deg", "facing", "direction", "gauge_factor", "logger_gauge_factor", "sign",
@@ -38,7 +38,7 @@ def load_channel_map(path: str | Path) -> ChannelMap:
     path = Path(path)
     if not path.is_file():
         raise InputError("channel map not found", file=str(path))
-    doc = YamlDoc(path.read_text(), str(path))
+    doc = YamlDoc(read_input(path, "channel map"), str(path))
     top = mapping(doc, doc.data, (), ("test", "processing", "channels"), ("channels",))
     t = mapping(doc, top.get("test") or {}, ("test",),
                 ("kind", "height_mm", "length_mm", "corners", "after_s", "support", "tyre"))

@@ -29,7 +29,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.coupons import TESTS, CouponSet, CouponSpecimen
-from .yaml_doc import YamlDoc, mapping, number
+from .yaml_doc import YamlDoc, mapping, number, read_input
 
 MM = 1e-3
 LOAD = {"load_n": 1.0, "load_kn": 1e3, "load_lbf": 4.4482216152605}
@@ -46,7 +46,7 @@ def load_coupons(folder: str | Path) -> CouponSet:
     path = folder / "coupons.yaml"
     if not path.is_file():
         raise InputError("missing coupons.yaml in the coupon folder", file=str(path))
-    doc = YamlDoc(path.read_text(), str(path))
+    doc = YamlDoc(read_input(path, "coupons.yaml"), str(path))
     top = mapping(doc, doc.data, (), ("material", "source", "assumed", "specimens"),
                   ("material", "specimens"))
     name = top["material"]
@@ -87,7 +87,7 @@ def load_coupons(folder: str | Path) -> CouponSet:
 
 def read_record(file: Path, gauge_length: float | None = None):
     """(load N, axial strain, transverse strain or None) of one specimen CSV."""
-    lines = file.read_text().splitlines()
+    lines = read_input(file, "specimen record (CSV)").splitlines()
     k = 0
     while k < len(lines) and (not lines[k].strip() or lines[k].lstrip().startswith("#")):
         k += 1

@@ -37,7 +37,7 @@ from ..errors import InputError
 from ..model.design import Design, DesignGroup, PanelGroup, RuleSize, Targets, TubeSize
 from ..model.frame import Frame
 from ..units import length_factor
-from .yaml_doc import YamlDoc, count, mapping, number
+from .yaml_doc import YamlDoc, count, mapping, number, read_input
 
 TOP = ("catalogue", "rules", "groups", "targets", "analysis", "panels")
 PANELS = ("cores_mm", "plies_per_face", "min_family_fraction", "max_equal_in_row", "groups")
@@ -270,4 +270,4 @@ def load_design(path: str | Path, frame: Frame | None = None, panels=None) -> De
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", file=str(path))
-    return parse_design(path.read_text(encoding="utf-8-sig"), str(path), frame, panels)
+    return parse_design(read_input(path, "design file"), str(path), frame, panels)

@@ -25,7 +25,7 @@ import yaml
 
 from ..errors import InputError
 from ..model.loadcases import GRAVITY_SAE, LoadCase
-from .yaml_doc import YamlDoc
+from .yaml_doc import YamlDoc, read_input
 
 CASE_KEYS = ("name", "source", "acceleration", "angular_acceleration", "angular_velocity",
              "gravity", "loads")
@@ -99,7 +99,7 @@ def load_loadcases(path: str | Path, nodes=None) -> list[LoadCase]:
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", file=str(path))
-    return parse_loadcases(path.read_text(encoding="utf-8-sig"), str(path), nodes)
+    return parse_loadcases(read_input(path, "loadcases file"), str(path), nodes)
 
 
 def loadcases_text(cases: list[LoadCase]) -> str:

@@ -28,6 +28,7 @@ line and the channel. Empty cells are NaN.
 from __future__ import annotations
 
 import csv
+import io
 import math
 import re
 from pathlib import Path
@@ -36,6 +37,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.testlog import Log, LoggedChannel
+from .yaml_doc import read_input
 
 G = 9.80665
 #: unit (lower case, as the file spells it) -> (factor to SI, SI unit); "" is dimensionless
@@ -90,8 +92,10 @@ def read_log(path: str | Path, units: dict[str, str] | None = None) -> Log:
     path = Path(path)
     if not path.is_file():
         raise InputError("log file not found", file=str(path))
-    with open(path, newline="", encoding="utf-8-sig") as fh:
-        rows = list(csv.reader(fh))
+    try:
+        rows = list(csv.reader(io.StringIO(read_input(path, "log file"), newline="")))
+    except csv.Error as e:
+        raise InputError(f"not a CSV file: {e}", file=str(path)) from None
     if not rows:
         raise InputError("empty log file", file=str(path))
     first = " ".join(rows[0]).lower()

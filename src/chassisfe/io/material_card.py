@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..model.materials import OrthotropicMaterial
-from .yaml_doc import YamlDoc, mapping, number
+from .yaml_doc import YamlDoc, mapping, number, read_input
 
 MODULI = ("E1", "E2", "E3", "G12", "G13", "G23")
 POISSON = ("nu12", "nu13", "nu23")
@@ -30,7 +30,7 @@ def load_material_card(path: str | Path) -> OrthotropicMaterial:
     path = Path(path)
     if not path.is_file():
         raise InputError("material card not found", file=str(path))
-    doc = YamlDoc(path.read_text(), str(path))
+    doc = YamlDoc(read_input(path, "material card"), str(path))
     required = ("name",) + tuple(f"{m}_gpa" for m in MODULI) + POISSON
     d = mapping(doc, doc.data, (), FIELDS, required)
     if d.get("kind", "orthotropic") != "orthotropic":

@@ -7,8 +7,9 @@ InputError`). A schema library validates plain Python data, which has lost the l
 Appendix B node and line files, the sections table) know their line numbers. The checks are
 small functions of (document, value, path):
 
-- :func:`read_input`: a file as UTF-8 text (a BOM tolerated); a missing file, a folder in its
-  place or a non-UTF-8 byte (with its line) is a one-line error;
+- :func:`read_input`: a file as UTF-8 text (a BOM tolerated), the one reader of every text
+  file; a missing file, a folder in its place, a binary file or a non-UTF-8 byte (with its
+  line and column) is a one-line error;
 - :func:`mapping`: a mapping whose keys are all known, with the required ones present;
 - :func:`number`: a finite number (bounds ``minimum``/``maximum``), :func:`count`: an integer
   in a range, :func:`coordinate`: a point ``[x, y, z]`` within :data:`COORDINATE_LIMIT_M`
@@ -49,24 +50,41 @@ _Loader.add_implicit_resolver(
 
 
 def read_input(path: str | Path, what: str = "file") -> str:
-    """The text of an input file, read as UTF-8 (a leading BOM is dropped); missing files,
-    folders and undecodable bytes are one-line errors naming the file (and the line)."""
+    """The text of an input file, read as UTF-8 (a leading BOM is dropped): the one reader of
+    every text file a user gives (YAML, CSV, decks, node and line files). A missing file, a
+    folder in its place, a binary file (a NUL byte) and an undecodable byte are one-line
+    errors naming the file, the line and the column."""
     path = Path(path)
     if path.is_dir():
         raise InputError(f"is a folder, expected a {what}", file=str(path))
     try:
         data = path.read_bytes()
     except FileNotFoundError:
-        raise InputError("file not found", file=str(path)) from None
+        raise InputError(f"file not found, expected a {what}", file=str(path)) from None
     except OSError as e:
         raise InputError(f"cannot read: {e.strerror or e}", file=str(path)) from None
+    nul = data.find(b"\0")
+    if nul >= 0:
+        line, column = _line_column(data, nul)
+        raise InputError(f"a binary file, not text: byte 0x00 at line {line}, column "
+                         f"{column} (expected a {what})", file=str(path), line=line,
+                         field="encoding")
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as e:
-        line = data[:e.start].count(b"\n") + 1
-        column = e.start - data.rfind(b"\n", 0, e.start)
-        raise InputError(f"not UTF-8 text: byte 0x{data[e.start]:02x} at column {column}",
-                         file=str(path), line=line, field="encoding") from None
+        line, column = _line_column(data, e.start)
+        raise InputError(f"not UTF-8 text: byte 0x{data[e.start]:02x} at line {line}, column "
+                         f"{column} (save it as UTF-8)", file=str(path), line=line,
+                         field="encoding") from None
+
+
+def _line_column(data: bytes, offset: int) -> tuple[int, int]:
+    """1-based line and column (in characters, the line's valid UTF-8 before it) of a byte."""
+    start = data.rfind(b"\n", 0, offset) + 1
+    before = data[start:offset].decode("utf-8", "replace")
+    if data.startswith(b"\xef\xbb\xbf") and start == 0:
+        before = before[1:]
+    return data.count(b"\n", 0, offset) + 1, len(before) + 1
 
 
 def check_number(text_or_value, file: str | None, line: int | None, field: str,
