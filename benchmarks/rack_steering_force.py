@@ -1,14 +1,19 @@
 """The steering force along the rack in the steady skidpad (multibody car, Magic Formula slip
 tyres) against the quasi-static state at the same accelerations (docs/loadcases.md), with the
-tyres' aligning moment as modelled and switched off: is the missing aligning moment of the
-quasi-static tyres why the two differ? Coarse test mesh as tests/test_critical.py.
+tyres' aligning moment as modelled and switched off in both (the quasi-static state with the
+steering held, the tyres at their real contact points: analyses/quasi_static.py). Coarse test
+mesh as tests/test_critical.py.
 
-    python benchmarks/rack_steering_force.py            # both, each in its own process
+    python benchmarks/rack_steering_force.py    # R = 9.125, 15, 20 m, each in its own process
+
+The gap between the two is the steer angle's (the multibody wheels are steered by L / R plus
+their slip angles, the quasi-static ones straight ahead): it falls in proportion to 1 / R.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -18,7 +23,7 @@ import numpy as np
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 
 
-def child(aligning_moment: bool) -> None:
+def child(aligning_moment: bool, radius: float | None = None) -> None:
     from chassisfe.analyses import critical, quasi_static
     from chassisfe.fe.mesh import MeshOptions
     from chassisfe.io.vehicle_folder import load_vehicle
@@ -34,33 +39,50 @@ def child(aligning_moment: bool) -> None:
         tyre_force.magic_formula = without_mz
     coarse = dict(n_modes=10, mesh=MeshOptions(order=1, elements_per_member=2))
     vehicle = load_vehicle(EXAMPLE)
-    ds = critical.run(vehicle, critical.SkidpadOptions(**coarse)).dataset
+    options = critical.SkidpadOptions(**coarse, **({} if radius is None else {"radius": radius}))
+    ds = critical.run(vehicle, options).dataset
     t = ds["time"].values
     w = t > t[-1] - 0.5                                  # the steady last 0.5 s
     state = AccelerationState("skidpad", ax=float(ds["accel_long"].values[w].mean()),
                               ay=float(ds["accel_lat"].values[w].mean()))
-    qs = quasi_static.run(vehicle, (state,), coarse["mesh"]).cases[0]
+    vm = quasi_static.state_model(vehicle, coarse["mesh"], "held")
+    qs = quasi_static.solve_state(vm, state, aligning=aligning_moment)
     R = ds["chassis_rot"].values[w].reshape(-1, 3, 3)
     f = np.einsum("nji,npj->npi", R, ds["pickup_force"].values[w]).mean(axis=0)
     pick = [str(p) for p in ds["pickup"].values]
     rack = [pick.index(p) for p in ("RACK1", "RACK2")]
     f_qs = sum(np.asarray(qs.load_case.loads[p][:3]) for p in ("RACK1", "RACK2"))
-    print(f"aligning moment {'on ' if aligning_moment else 'off'}: a_y {state.ay:.2f} m/s^2, "
-          f"force along the rack (chassis y) on the chassis: multibody {f[rack].sum(0)[1]:.1f} N, "
-          f"quasi-static {f_qs[1]:.1f} N")
+    wheel = {str(c): float(ds["tyre_fz"].sel(corner=c).values[w].mean())
+             for c in ds["corner"].values}
+    print(json.dumps({"radius": options.radius, "aligning": aligning_moment, "ay": state.ay,
+                      "rack_mbd": float(f[rack].sum(0)[1]), "rack_qs": float(f_qs[1]),
+                      "wheel_mbd": wheel, "wheel_qs": qs.wheel_load}))
 
 
-def main() -> None:
-    for on in (True, False):
-        out = subprocess.run([sys.executable, __file__, "--child", "on" if on else "off"],
-                             capture_output=True, text=True)
+def main(radii=(9.125, 15.0, 20.0)) -> None:
+    rows = []
+    for radius, on in [(r, True) for r in radii] + [(radii[0], False)]:
+        out = subprocess.run([sys.executable, __file__, "--child", "on" if on else "off",
+                              str(radius)], capture_output=True, text=True)
         if out.returncode:
             raise RuntimeError(out.stderr[-2000:])
-        print(out.stdout.strip().splitlines()[-1])
+        rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
+    print("R m   M_z  a_y m/s^2  rack MBD N  rack QS N  gap N  wheel loads MBD / QS N")
+    for r in rows:
+        loads = ", ".join(f"{c} {r['wheel_mbd'][c]:.0f}/{r['wheel_qs'][c]:.0f}"
+                          for c in r["wheel_mbd"])
+        print(f"{r['radius']:6.3f} {'on ' if r['aligning'] else 'off'} {r['ay']:9.2f} "
+              f"{r['rack_mbd']:11.1f} {r['rack_qs']:10.1f} {r['rack_mbd'] - r['rack_qs']:6.1f}"
+              f"  {loads}")
+    on = [r for r in rows if r["aligning"]]
+    slope, gap0 = np.polyfit([1 / r["radius"] for r in on],
+                             [r["rack_mbd"] - r["rack_qs"] for r in on], 1)
+    print(f"gap = {gap0:.1f} N + {slope:.0f} N m / R: straight ahead (R -> inf) {gap0:.1f} N")
 
 
 if __name__ == "__main__":
     if "--child" in sys.argv:
-        child(sys.argv[sys.argv.index("--child") + 1] == "on")
+        k = sys.argv.index("--child")
+        child(sys.argv[k + 1] == "on", float(sys.argv[k + 2]))
     else:
         main()

@@ -8,6 +8,7 @@ Short manoeuvres on a coarse chassis mesh."""
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import replace
 from pathlib import Path
 
@@ -176,7 +177,7 @@ def test_bad_options_name_the_field():
         critical.BrakingOptions(speed=10.0, end_speed=0.5)
     assert exc.value.field == "end_speed"
     with pytest.raises(InputError) as exc:
-        critical.SkidpadOptions(angle=85.0)
+        critical.SkidpadOptions(angle=math.radians(85.0))
     assert exc.value.field == "angle"
     r = CliRunner().invoke(app, ["braking", str(EXAMPLE), "--bias", "2", "--out",
                                  "/tmp/never-written"])
@@ -218,22 +219,83 @@ def test_braking_in_a_turn_reports_combined_slip(vehicle):
     assert any(e.kind == "combined_slip" and e.time >= m.brake_start for e in events)
 
 
-def test_steady_skidpad_agrees_with_the_quasi_static_case(vehicle, skidpad):
-    """The quasi-static state at the skidpad's measured steady accelerations (through the FE
-    suspension, analyses/quasi_static.py) against the multibody car's steady pickup loads in
-    chassis axes (last 0.5 s): the wheel loads within 5 %, the spring and push/pull-rod
-    pickups within 5 % of the largest pickup load. (The two legs of a rigid wishbone share
-    their fore-aft load in a way the elastic FE splits differently, and the rack mounts carry
-    a self-balancing couple in the multibody model: those differ by more; docs/loadcases.md.)"""
-    ds = skidpad.dataset
+def _steady(ds):
+    """The last 0.5 s of a skidpad: the window, the quasi-static state at its mean
+    accelerations, the mean wheel loads and the force along the rack on the chassis."""
     t = ds["time"].values
     w = t > t[-1] - 0.5
     state = AccelerationState("skidpad", ax=float(ds["accel_long"].values[w].mean()),
                               ay=float(ds["accel_lat"].values[w].mean()))
+    fz = {str(c): float(ds["tyre_fz"].sel(corner=c).values[w].mean())
+          for c in ds["corner"].values}
+    return w, state, fz
+
+
+def _front_share(fz):
+    """The front axle's share of the lateral load transfer."""
+    front, rear = abs(fz["LF"] - fz["RF"]), abs(fz["LR"] - fz["RR"])
+    return front / (front + rear)
+
+
+@pytest.fixture(scope="module")
+def wide_skidpad(vehicle):
+    """The skidpad on R = 20 m: the same lateral acceleration, under half the steer."""
+    return critical.run(vehicle, critical.SkidpadOptions(radius=20.0, **COARSE))
+
+
+def test_skidpad_against_quasi_static_differs_by_the_steer_angle(vehicle, skidpad,
+                                                                wide_skidpad):
+    """The quasi-static car is not steered, the skidpad's is (L / R plus the slip angles):
+    the rack force and the front/rear split of the lateral load transfer differ between the
+    two by a part proportional to 1 / R. Extrapolated to straight ahead (1 / R -> 0) from
+    R = 9.125 and 20 m, the rack force gap falls to under 15 % of the skidpad's and the front
+    share to within 2 points of the quasi-static one (measured 16 of 177 N; 43.0 against
+    44.0 %). The total lateral transfer sum y_i F_z,i needs no extrapolation: it agrees
+    within 3 % at each radius, the spinning wheels' gyroscopic moment included
+    (analyses/quasi_static.py; without it 7 %). docs/loadcases.md."""
+    vm = quasi_static.state_model(vehicle, COARSE["mesh"], "held")
+    y = {c.name: float(c.point("WHEEL_CENTRE")[1]) for c in vm.suspension.corners}
+    gaps, shares, inverse = [], [], []
+    for run in (skidpad, wide_skidpad):
+        ds = run.dataset
+        w, state, fz = _steady(ds)
+        qs = quasi_static.solve_state(vm, state)
+        transfer = sum(y[c] * f for c, f in fz.items())
+        assert sum(y[c] * f for c, f in qs.wheel_load.items()) == pytest.approx(transfer,
+                                                                              rel=0.03)
+        R = ds["chassis_rot"].values[w].reshape(-1, 3, 3)
+        f = np.einsum("nji,npj->npi", R, ds["pickup_force"].values[w]).mean(axis=0)
+        pick = [str(p) for p in ds["pickup"].values]
+        rack = sum(f[pick.index(p)][1] for p in ("RACK1", "RACK2"))
+        gaps.append(rack - qs.rack_force)
+        shares.append(_front_share(fz) - _front_share(qs.wheel_load))
+        inverse.append(1.0 / abs(run.record.manoeuvre.radius))
+    gap0 = np.polyval(np.polyfit(inverse, gaps, 1), 0.0)
+    share0 = np.polyval(np.polyfit(inverse, shares, 1), 0.0)
+    assert abs(gaps[1]) < 0.7 * abs(gaps[0])          # it falls with the steer
+    assert abs(gap0) < 0.15 * abs(gaps[0])
+    assert abs(share0) < 0.02
+
+
+def test_steady_skidpad_agrees_with_the_quasi_static_case(vehicle, wide_skidpad):
+    """On R = 20 m (the skidpad's lateral acceleration under half its steer: at 9.125 m the
+    steered front takes less of the lateral transfer, moving the outer front spring pickup
+    by 5.3 % of the largest pickup load, the test above), the quasi-static state at the
+    skidpad's measured steady accelerations (through the FE
+    suspension, analyses/quasi_static.py) against the multibody car's steady pickup loads in
+    chassis axes (last 0.5 s): the axle loads within 5 % (measured front +3.4 %, rear -2.2 %:
+    not isolated, docs/loadcases.md), the spring and push/pull-rod
+    pickups within 5 % of the largest pickup load. (The front/rear split of the lateral
+    transfer and the rack force differ by the steer angle: the test above. The two legs of a
+    rigid wishbone share their fore-aft load in a way the elastic FE splits differently, and
+    the rack mounts carry a self-balancing couple in the multibody model: those differ by
+    more; docs/loadcases.md.)"""
+    ds = wide_skidpad.dataset
+    w, state, fz = _steady(ds)
     qs = quasi_static.run(vehicle, (state,), COARSE["mesh"]).cases[0]
-    for c in ds["corner"].values:
-        fz = float(ds["tyre_fz"].sel(corner=c).values[w].mean())
-        assert qs.wheel_load[str(c)] == pytest.approx(fz, rel=0.05), c
+    for axle in (("LF", "RF"), ("LR", "RR")):
+        assert sum(qs.wheel_load[c] for c in axle) == pytest.approx(sum(fz[c] for c in axle),
+                                                                    rel=0.05), axle
     R = ds["chassis_rot"].values[w].reshape(-1, 3, 3)
     f = np.einsum("nji,npj->npi", R, ds["pickup_force"].values[w]).mean(axis=0)
     pick = [str(p) for p in ds["pickup"].values]
@@ -247,7 +309,7 @@ def test_steady_skidpad_agrees_with_the_quasi_static_case(vehicle, skidpad):
     # the FE rack's (measured 1.2 % and 1.4 %; along the rack, the steering force, differs:
     # docs/loadcases.md)
     m = np.einsum("nji,npj->npi", R, ds["pickup_moment"].values[w]).mean(axis=0)
-    fe = skidpad.vehicle_mbd.fe.bare_chassis.model
+    fe = wide_skidpad.vehicle_mbd.fe.bare_chassis.model
     ks = [pick.index(p) for p in ("RACK1", "RACK2")]
     x = np.array([fe.xyz[fe.node(p)] for p in ("RACK1", "RACK2")])
     mid, span = x.mean(axis=0), float(np.linalg.norm(x[1] - x[0]))

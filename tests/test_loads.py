@@ -11,7 +11,6 @@ from typer.testing import CliRunner
 from chassisfe.analyses import chassis_loads, quasi_static
 from chassisfe.assembly.chassis import build_chassis
 from chassisfe.assembly.loads import load_vector
-from chassisfe.assembly.vehicle import build_vehicle_model
 from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.fe.inertia_relief import inertia_relief
@@ -100,30 +99,47 @@ def test_inertia_relief_equals_determinate_supports_that_carry_nothing(vehicle):
 
 
 def test_quasi_static_wheel_loads_obey_rigid_body_statics(result, states):
-    """Moment equilibrium about the ground (linear FE: in the reference geometry):
-    sum Fz = n_z m g, sum x_i Fz_i = m (n_z g x_c - a_x h), sum y_i Fz_i = m (n_z g y_c - a_y h),
-    h the centre of mass's height above the ground; the tyres take m (a_x, a_y)."""
+    """Moment equilibrium about the ground (linear FE: in the reference geometry) at the real
+    contact points: sum Fz = n_z m g, sum x_i Fz_i = m (n_z g x_c - a_x h) - a_x S,
+    sum y_i Fz_i = m (n_z g y_c - a_y h) - a_y S, h the centre of mass's height above the
+    ground, S = sum I_s / r the wheels' spin inertia over their radius (the gyroscopic roll
+    moment and the spin's pitch moment, analyses/quasi_static.py), less the d'Alembert forces of
+    the yaw acceleration alpha that the aligning moments leave (-alpha M r_yaw, their moment
+    about the ground below the centre of mass M_x added, M_y taken away); the tyres take
+    m (a_x, a_y)."""
     m, c = result.mass_kg, result.centre_of_mass
+    model = quasi_static.state_model(load_vehicle(EXAMPLE), COARSE).model
+    yaw_load = -model.mass() @ model.rigid_body_fields(about=c)[:, 5]    # per rad/s^2
     vm_ground = _ground_points()
+    axles = load_vehicle(EXAMPLE).require_suspension().axles
+    spin = sum(axles[a].spin_inertia() / axles[a].tyre.radius for a in ("front", "rear")) * 2
+    assert spin == pytest.approx(4 * 7 * 0.7 ** 2 * 0.254, rel=1e-12)   # 7 kg wheels, r 254 mm
     for case, s in zip(result.cases, states):
         fz = np.array([case.wheel_load[k] for k in vm_ground])
         xy = np.array([vm_ground[k] for k in vm_ground])
         h = xy[:, 2].mean() - c[2]
         scale = s.nz * m * G
         assert fz.sum() == pytest.approx(scale, rel=1e-9)
-        assert fz @ xy[:, 0] == pytest.approx(m * (s.nz * G * c[0] - s.ax * h), abs=1e-6 * scale)
-        assert fz @ xy[:, 1] == pytest.approx(m * (s.nz * G * c[1] - s.ay * h), abs=1e-6 * scale)
-        tyre = np.array(list(case.tyre_force.values()))
+        tyre = np.array([case.tyre_force[k] for k in vm_ground])
+        arm = xy[:, 2] - c[2]        # each tyre's in-plane force at its own contact's height
+        ground = np.array([c[0], c[1], xy[:, 2].mean()])
+        yaw = case.inplane_acceleration[2] * (
+            model.rigid_body_fields(about=ground)[:, 3:5].T @ yaw_load)
+        assert fz @ xy[:, 0] == pytest.approx(m * s.nz * G * c[0] - tyre[:, 0] @ arm
+                                              - s.ax * spin - yaw[1], abs=1e-6 * scale)
+        assert fz @ xy[:, 1] == pytest.approx(m * s.nz * G * c[1] - tyre[:, 1] @ arm
+                                              - s.ay * spin + yaw[0], abs=1e-6 * scale)
+        assert abs(arm.mean() - h) < 0.01 * h
         assert tyre[:, :2].sum(axis=0) == pytest.approx([m * s.ax, m * s.ay], abs=1e-9 * scale)
         assert case.stray_n < 1e-6 * max(np.linalg.norm(v[:3]) for v in
                                          case.load_case.loads.values())
 
 
 def _ground_points():
-    """The contact patches' reference positions, from the FE vehicle model."""
-    vehicle = load_vehicle(EXAMPLE)
-    vm = build_vehicle_model(vehicle, mesh=COARSE)
-    return {c: vm.model.xyz[vm.model.node(f"GROUND-{c}")] for c in vm.corners}
+    """The contact patches' reference positions: below the wheel centres by the tyre radius."""
+    s = load_vehicle(EXAMPLE).require_suspension()
+    return {c.name: c.point("WHEEL_CENTRE") + [0.0, 0.0, s.axles[c.axle].tyre.radius]
+            for c in s.corners}
 
 
 def test_load_cases_reproduce_the_chassis_state(vehicle, result):

@@ -4,15 +4,34 @@ chassis, suspension members and connectors, occupants).
 
 For a state (``model/loadcases.AccelerationState``) every mass of the car carries its
 d'Alembert load m (g - a) with a = (a_x, a_y, (1 - n_z) g): n_z g down, the inertia of braking,
-accelerating or cornering. The road holds each contact patch vertically (GROUND-xx on a stiff
-vertical spring): the four vertical reactions are statically indeterminate, so the weight
-transfer (longitudinal and lateral, with the suspension's roll stiffness distribution and its
-geometry) is what the suspension's own static equilibrium gives. In the road plane each tyre
-takes its share of m (a_x, a_y) in proportion to its vertical load (the friction ellipse's
-assumption of one mu for all four tyres), iterated with the vertical loads to a fixed point;
-what the tyre forces leave of the in-plane balance (a yaw moment when the front and rear shares
-differ from the load split) is taken by the car's own in-plane inertia (inertia relief on x, y
-and yaw, ``fe/inertia_relief.py``), reported as a yaw acceleration.
+accelerating or cornering. Each tyre meets the road at its real contact point
+(``Corner.contact_point``: the wheel centre's ground point, or GROUND): a node rigid on the
+upright there, on a vertical spring of the tyre's rate, so the scrub radius and the mechanical
+trail put their moments on the upright and through the tie rods on the rack (the thesis's
+tyre connector, 3.4.6, acts where the kingpin axis meets the ground: no scrub, no trail, a
+track 6-8 % narrower on the example). The four vertical reactions are statically
+indeterminate, so the weight transfer (longitudinal and lateral, with the suspension's roll
+stiffness distribution and its geometry) is what the suspension's own static equilibrium
+gives. In the road plane each tyre takes its share of m (a_x, a_y) in proportion to its
+vertical load (the friction ellipse's assumption of one mu for all four tyres), iterated with
+the vertical loads to a fixed point; what the tyre forces leave of the in-plane balance (a yaw
+moment when the front and rear shares differ from the load split) is taken by the car's own
+in-plane inertia (inertia relief on x, y and yaw, ``fe/inertia_relief.py``), reported as a yaw
+acceleration. With a slip tyre set (``tyres:``, ``model/tyre.py``) each tyre also puts its
+aligning moment on the upright: M_z of the Magic Formula at the slip angle that gives its side
+force in pure side slip (``lateral_slip``; clipped at the peak; the longitudinal slip of a
+combined state is left out of it). The spinning wheels add their d'Alembert moments
+(``_spin_moments``): in a steady turn the gyroscopic roll moment I_s a_y / r per wheel (I_s the
+wheel's spin inertia, ``Axle.spin_inertia``), which moves load to the outside wheels as the
+multibody car's spinning wheels do (4 I_s a_y / r, 30 N m at the skidpad: three quarters of
+the two models' lateral-transfer difference without it), and the spin's pitch moment
+I_s a_x / r when the car brakes or accelerates.
+
+The driver holds the wheel (``steering="held"``, the default): the rack is held at its
+straight-ahead position on its mounts (their TRANSLATOR springs made rigid, ``HELD_RACK_RATE``)
+and ``rack_force`` is the force it takes to hold it; ``steering="free"`` leaves the rack on the
+thesis's mount springs (Table 3.4, 2 x 10 N/mm), so the wheels steer under load and the rack
+force is those springs' reaction to that steer.
 
 The design load case is then what the bare chassis needs (``model/loadcases.LoadCase``): the
 forces and moments the suspension, the driver and the engine put on each chassis node, from the
@@ -30,11 +49,11 @@ about its centre of mass, to 1e-6: ``assembly/loads.require_balance``); either f
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..assembly.loads import require_balance
+from ..assembly.loads import body_field, require_balance
 from ..assembly.vehicle import VehicleModel, build_vehicle_model
 from ..errors import InputError, LoadBalanceError
 from ..fe.discrete import SpringBlock
@@ -43,11 +62,14 @@ from ..fe.inertia_relief import inertia_relief
 from ..fe.reactions import multipliers
 from ..fe.mesh import MeshOptions
 from ..model.loadcases import GRAVITY_SAE, STANDARD_STATES, AccelerationState, LoadCase
+from ..model.tyre import contact_axes, lateral_slip
 from ..model.vehicle import Vehicle
 
 log = logging.getLogger(__name__)
 ITERATIONS = 30
-ROAD_RATE = 1e10           # N/m: the road under a contact patch (the tyre is 1.2e5 N/m)
+HELD_RACK_RATE = 1e8       # N/m per mount: the rack held (steer stiffness ~3e3 N/m at the rack:
+                           # 3e-5 of its force lost; stiffer costs the solve its digits)
+STEERING = ("held", "free")
 TOLERANCE = 1e-9           # relative change of the vertical loads between iterations
 STRAY_TOLERANCE = 1e-6     # of the largest pickup load: the most a free chassis node may carry
 
@@ -66,6 +88,12 @@ class QuasiStaticCase:
     stray_n: float
     iterations: int
     displacement: np.ndarray = field(repr=False, default=None)
+    rack_force: float = 0.0
+    """N along the rack (SAE y) on the chassis from its mounts: to hold the rack (held), or
+    the mount springs' reaction to the wheels' steer (free)."""
+    aligning_moment: dict[str, float] = field(default_factory=dict)
+    """N m about SAE z at each contact patch: the slip tyre's M_z (vehicle.tyre) at the slip
+    angle that gives its side force (pure side slip), 0 without a tyre set."""
 
 
 @dataclass
@@ -76,6 +104,7 @@ class QuasiStaticResult:
     centre_of_mass: np.ndarray
     chassis_centre_of_mass: np.ndarray
     cases: list[QuasiStaticCase]
+    steering: str = "held"
 
 
 def _chassis_parts(vm: VehicleModel):
@@ -84,29 +113,102 @@ def _chassis_parts(vm: VehicleModel):
     return bare, bare.stiffness(), bare.mass(), bare.reduction()
 
 
-def solve_state(vm: VehicleModel, state: AccelerationState) -> QuasiStaticCase:
-    """The module docstring's solve for one state on the FE vehicle model ``vm``."""
+def state_model(vehicle: Vehicle, mesh: MeshOptions = MeshOptions(),
+                steering: str = "held") -> VehicleModel:
+    """The FE vehicle model the states are solved on (module docstring): the thesis's tyre
+    connectors left out (:func:`solve_state` puts each tyre at its contact point), the rack
+    held or on its mount springs."""
+    if steering not in STEERING:
+        raise InputError(f"steering must be {' or '.join(STEERING)}, got {steering!r}",
+                         field="--steering")
+    suspension = vehicle.require_suspension()
+    if steering == "held" and suspension.rack is not None:
+        suspension = replace(suspension, rack=replace(suspension.rack,
+                                                      stiffness=HELD_RACK_RATE))
+    return build_vehicle_model(vehicle, suspension, mesh=mesh, tyres=False, occupants=True)
+
+
+def _add_contacts(vm: VehicleModel, model) -> tuple[np.ndarray, np.ndarray]:
+    """Each corner's contact node (``CONTACT-LF`` ...) rigid on its upright at the contact
+    point, on a vertical spring to the road with its tyre's rate: their DOF offsets and
+    rates."""
+    s = vm.suspension
+    nodes, rates = [], []
+    for name in vm.corners:
+        corner = s.corner(name)
+        tyre = s.axles[corner.axle].tyre
+        node = model.add_node(f"CONTACT-{name}", corner.contact_point(tyre.radius))
+        model.constraints.rigid_link(model.node(name), node, model.xyz,
+                                     why=f"{name}: the wheel on its contact patch")
+        nodes.append(node)
+        rates.append(tyre.stiffness)
+    model.add_block(SpringBlock(-np.ones(len(nodes), int), nodes,
+                                np.tile([0.0, 0.0, 1.0], (len(nodes), 1)), rates))
+    return DOFS_PER_NODE * np.array(nodes), np.array(rates)
+
+
+def rack_force(vm: VehicleModel, model, u: np.ndarray) -> float:
+    """The force along the rack (SAE y) its mount springs put on the chassis (N)."""
+    rack = vm.suspension.rack
+    if rack is None:
+        return 0.0
+    total = 0.0
+    for mount in rack.mounts:     # the TRANSLATOR's U1 along y (model/suspension_parts.py)
+        a, b = DOFS_PER_NODE * model.node(mount), DOFS_PER_NODE * model.node(f"RACK.{mount}")
+        total += rack.stiffness * (u[b + 1] - u[a + 1])
+    return float(total)
+
+
+def _spin_moments(vm: VehicleModel, model, state: AccelerationState) -> np.ndarray:
+    """The spinning wheels' d'Alembert moments -dH/dt at the wheel nodes (module docstring):
+    rolling forward at v, a wheel spins at omega = v / r about -y (SAE), H = -I_s omega y; in
+    the car's steady turn (yaw rate Omega = a_y / v) and its speed change (d omega / dt =
+    a_x / r), dH/dt = I_s (a_y x - a_x y) / r, so each wheel carries I_s (a_x y - a_y x) / r
+    whatever the speed: the gyroscopic roll moment and the spin's pitch moment."""
+    F = np.zeros(model.n_dof)
+    s = vm.suspension
+    for name in vm.corners:
+        axle = s.axles[s.corner(name).axle]
+        dof = DOFS_PER_NODE * model.node(name)
+        k = axle.spin_inertia() / axle.tyre.radius
+        F[dof + 3:dof + 5] += k * np.array([-state.ay, state.ax])
+    return F
+
+
+def _inclinations(vm: VehicleModel) -> np.ndarray:
+    """Each wheel's inclination to the road at the design position (rad, SAE contact axes)."""
+    s = vm.suspension
+    axes = [s.corner(c).side * s.corner(c).spin_axis() for c in vm.corners]  # to its right
+    return contact_axes(np.array(axes))[2]
+
+
+def solve_state(vm: VehicleModel, state: AccelerationState,
+                aligning: bool = True) -> QuasiStaticCase:
+    """The module docstring's solve for one state on the FE vehicle model ``vm``
+    (:func:`state_model`); ``aligning=False`` leaves the tyres' aligning moment out."""
     model = vm.model.copy()
-    ground_nodes = [model.node(f"GROUND-{c}") for c in vm.corners]
-    # the road: a stiff vertical spring under each contact patch, whose force is the wheel
-    # load (a pinned DOF's reaction would also hold the tyre connector's constraint forces)
-    model.add_block(SpringBlock(-np.ones(len(ground_nodes), int), ground_nodes,
-                                np.tile([0.0, 0.0, 1.0], (len(ground_nodes), 1)), ROAD_RATE))
+    contact, rate = _add_contacts(vm, model)
+    tyre_set = vm.vehicle.tyre if aligning else None
+    gamma = _inclinations(vm)
+    mz = np.zeros(len(contact))
     K, M, red = model.stiffness(), model.mass(), model.reduction()
     com = model.centre_of_mass()
     R6 = model.rigid_body_fields(about=com)
     mass = float(R6[:, 0] @ (M @ R6[:, 0]))
     b = np.asarray(GRAVITY_SAE) - np.asarray(state.acceleration)     # d'Alembert per kg
-    F_body = M @ (R6[:, :3] @ b)
-    ground = np.array([DOFS_PER_NODE * model.node(f"GROUND-{c}") for c in vm.corners])
+    F_body = M @ (R6[:, :3] @ b) + _spin_moments(vm, model, state)
     horizontal = mass * np.array([state.ax, state.ay])               # road on car, in total
     share = np.full(len(vm.corners), 1.0 / len(vm.corners))
     for it in range(1, ITERATIONS + 1):
         F = F_body.copy()
-        for k, dof in enumerate(ground):
+        for k, dof in enumerate(contact):
             F[dof:dof + 2] += share[k] * horizontal
+            F[dof + 5] += mz[k]
         sol = inertia_relief(K, M, F, red, R6[:, [0, 1, 5]])
-        fz = ROAD_RATE * sol.u[ground + 2]            # load on the tyre: the road pushes -z
+        fz = rate * sol.u[contact + 2]                # load on the tyre: the road pushes -z
+        if tyre_set is not None:      # the slip tyre's M_z at the slip angle of its F_y
+            _, mz, _ = lateral_slip(tyre_set, np.maximum(fz, 0.0), share * horizontal[1],
+                                    gamma)
         new = np.maximum(fz, 0.0) / max(np.maximum(fz, 0.0).sum(), 1e-300)
         change = np.abs(new - share).max()
         share = new
@@ -121,7 +223,9 @@ def solve_state(vm: VehicleModel, state: AccelerationState) -> QuasiStaticCase:
             for k, c in enumerate(vm.corners)}
     case, stray = chassis_load_case(vm, model, K, F, sol, b, com, state)
     return QuasiStaticCase(state, tyre, {c: float(f) for c, f in zip(vm.corners, fz)},
-                           sol.acceleration, case, stray, it, sol.u)
+                           sol.acceleration, case, stray, it, sol.u,
+                           rack_force(vm, model, sol.u),
+                           {c: float(m) for c, m in zip(vm.corners, mz)})
 
 
 def chassis_load_case(vm: VehicleModel, model, K, F, sol, b: np.ndarray, com,
@@ -153,9 +257,8 @@ def chassis_load_case(vm: VehicleModel, model, K, F, sol, b: np.ndarray, com,
     lam = multipliers(C, residual)
     own = len(bare.constraints)
     internal = C[:own].T @ lam[:own]
-    U = np.zeros((bare.n_nodes, DOFS_PER_NODE))
-    U[:, :3] = case.body_load(bare.xyz, ch_com)
-    nodal = (Kc @ sol.u[:n] - Mc @ U.ravel() - internal[:n]).reshape(-1, DOFS_PER_NODE)
+    nodal = (Kc @ sol.u[:n] - Mc @ body_field(bare, case, ch_com)
+             - internal[:n]).reshape(-1, DOFS_PER_NODE)
     loaded = set(vm.chassis_attachments())
     free = np.array([label not in loaded for label in bare.labels])
     force = np.linalg.norm(nodal[:, :3], axis=1)
@@ -174,17 +277,19 @@ def chassis_load_case(vm: VehicleModel, model, K, F, sol, b: np.ndarray, com,
                     source=case.source), stray
 
 
-def run(vehicle: Vehicle, states=STANDARD_STATES, mesh: MeshOptions = MeshOptions()
-        ) -> QuasiStaticResult:
-    """Every state of ``states`` on the vehicle with its driver and engine (module docstring)."""
-    vm = build_vehicle_model(vehicle, mesh=mesh, occupants=True)
+def run(vehicle: Vehicle, states=STANDARD_STATES, mesh: MeshOptions = MeshOptions(),
+        steering: str = "held") -> QuasiStaticResult:
+    """Every state of ``states`` on the vehicle with its driver and engine (module docstring),
+    the steering ``held`` (the driver holds the wheel) or ``free``."""
+    vm = state_model(vehicle, mesh, steering)
     cases = [solve_state(vm, s) for s in states]
     bare = vm.bare_chassis.model
     require_balance(bare, [c.load_case for c in cases], bare.centre_of_mass())
     for c in cases:
-        log.info("%s: wheel loads %s N, %d iterations", c.state.name,
-                 ", ".join(f"{k} {v:.0f}" for k, v in c.wheel_load.items()), c.iterations)
+        log.info("%s: wheel loads %s N, rack force %.0f N (steering %s), %d iterations",
+                 c.state.name, ", ".join(f"{k} {v:.0f}" for k, v in c.wheel_load.items()),
+                 c.rack_force, steering, c.iterations)
     model = vm.model
     return QuasiStaticResult(vehicle.name, vehicle.variant, float(model.structural_mass()),
                              model.centre_of_mass(), vm.bare_chassis.model.centre_of_mass(),
-                             cases)
+                             cases, steering)

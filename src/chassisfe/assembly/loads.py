@@ -1,7 +1,8 @@
 """A load case (``model/loadcases.py``) as a load vector on an FE model of the chassis: the
 nodal forces and moments at the named nodes, and the d'Alembert body load of the chassis's
 rigid-body motion on its own mass, F = M U with U the field b(r) at every node's translations
-(the consistent load of a body force, exact for the uniform part)."""
+and -alpha (the angular acceleration) at its rotations: the rigid-body acceleration field
+itself, so M U is the consistent load of the motion, rotary inertia included."""
 
 from __future__ import annotations
 
@@ -16,9 +17,11 @@ from ..model.loadcases import LoadCase
 
 
 def body_field(model: FEModel, case: LoadCase, centre) -> np.ndarray:
-    """(n_dof,) the body load per unit mass b(r) at every node's translational DOFs."""
+    """(n_dof,) the body load per unit mass b(r) at every node's translational DOFs and the
+    angular acceleration's -alpha at its rotations (module docstring)."""
     U = np.zeros((model.n_nodes, DOFS_PER_NODE))
     U[:, :3] = case.body_load(model.xyz, centre)
+    U[:, 3:] = -np.asarray(case.angular_acceleration, float)
     return U.ravel()
 
 

@@ -34,6 +34,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import InputError
+from ..model.suspension import SPIN_GYRATION
 from .vehicle import DOF_NAMES, VehicleMBD
 
 UP = np.array([0.0, 0.0, -1.0])              # ground normal (SAE z down)
@@ -53,7 +54,7 @@ class WheelOptions:
 
     mu: float = 1.0
     slip_zone: float = 0.05
-    spin_gyration: float = 0.7
+    spin_gyration: float = SPIN_GYRATION
 
 
 @dataclass
@@ -126,7 +127,7 @@ def add_wheels(vm: VehicleMBD, options: WheelOptions = WheelOptions()) -> dict[s
         axis = corner.spin_axis() * corner.side
         A0 = _frame(axis)
         centre = np.asarray(vm.layout.xyz[c], float)
-        i_spin = m_w * (options.spin_gyration * r) ** 2
+        i_spin = axle.spin_inertia(options.spin_gyration)
         I_local = np.diag([0.5 * i_spin, 0.5 * i_spin, i_spin])
         d = mbs.CreateRigidBody(referencePosition=list(centre), referenceRotationMatrix=A0,
                                 inertia=RigidBodyInertia(mass=m_w, inertiaTensor=I_local,

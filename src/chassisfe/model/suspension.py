@@ -63,6 +63,8 @@ LINKS = (("UCAF", "UBJ"), ("UCAA", "UBJ"), ("LCAF", "LBJ"), ("LCAA", "LBJ"), ("U
          ("SPRING_ROCKER", "SPRING_CHASSIS"), ("TIE_ROD_UPRIGHT", "TIE_ROD_INNER"),
          ("ARB_ARM", "ARB_LINK"), ("ARB_PIVOT", "ARB_ARM"), ("ARB_PIVOT", "ARB_JUNCTION"))
 
+SPIN_GYRATION = 0.7     # a wheel and tyre's spin radius of gyration / tyre radius
+
 
 @dataclass(frozen=True)
 class Attachment:
@@ -228,6 +230,16 @@ class Corner:
         g, t = self.camber, self.toe
         return np.array([np.cos(g) * np.sin(t), self.side * np.cos(g) * np.cos(t), np.sin(g)])
 
+    def contact_point(self, tyre_radius: float) -> np.ndarray:
+        """Where the tyre meets the road: GROUND if given, else the wheel centre's ground
+        point (WHEEL_CENTRE + tyre radius down, SAE z). Unlike :meth:`ground_point` (the
+        thesis's tyre connector, on the kingpin axis), it keeps the scrub radius and the
+        mechanical trail; camber's shift of the patch (r sin(camber), 4 mm at 1 deg) is left
+        out."""
+        if "GROUND" in self.hardpoints:
+            return self.hardpoints["GROUND"]
+        return self.point("WHEEL_CENTRE") + np.array([0.0, 0.0, tyre_radius])
+
     def ground_point(self, tyre_radius: float) -> np.ndarray:
         """GROUND if given, else the kingpin axis (UBJ->LBJ) projected through the ground plane
         z = WHEEL_CENTRE z + tyre radius (3.4.6)."""
@@ -265,6 +277,12 @@ class Axle:
     layout: CornerLayout = CornerLayout()
     anti_roll_bar: AntiRollBar | None = None
     heave_spring: HeaveSpring | None = None
+
+    def spin_inertia(self, gyration: float = SPIN_GYRATION) -> float:
+        """The wheel and tyre's inertia about their spin axis, m (k r)^2 (kg m^2), with the
+        radius of gyration k r (``gyration`` = k: most of a tyre's mass is in its tread and
+        belts)."""
+        return self.wheel_mass * (gyration * self.tyre.radius) ** 2
 
     def spring_behaviour(self, initial_length: float) -> ConnectorBehaviour:
         """The spring's AXIAL behaviour for a corner whose spring is ``initial_length`` long."""

@@ -300,6 +300,28 @@ def magic_formula(tyre: MagicFormulaTyre, fz, kappa, alpha, gamma=0.0) -> TyreFo
                       longitudinal_stiffness=iso["kx"], cornering_stiffness=-iso["ky"])
 
 
+def lateral_slip(tyre: MagicFormulaTyre, fz, fy, gamma=0.0, limit: float = 0.35):
+    """The slip angle (rad, SAE) at which the tyre gives the side force ``fy`` (N, SAE) at
+    load ``fz`` and inclination ``gamma`` in pure side slip (kappa = 0), and its aligning
+    moment M_z there (N m): the inverse of the Magic Formula's F_y on its rising branch
+    (between its two peaks in |alpha| <= ``limit``), clipped at the peak when ``fy`` is beyond
+    it; arrays broadcast together (one per wheel). Returns (alpha, mz, saturated)."""
+    fz, fy, gamma = np.broadcast_arrays(*(np.asarray(a, float) for a in (fz, fy, gamma)))
+    grid = np.linspace(-limit, limit, 1401)
+    alpha = np.zeros(fz.shape)
+    saturated = np.zeros(fz.shape, bool)
+    for i in np.ndindex(fz.shape):
+        curve = magic_formula(tyre, np.full_like(grid, fz[i]), 0.0, grid, gamma[i]).fy
+        lo, hi = sorted((int(np.argmin(curve)), int(np.argmax(curve))))
+        branch, angles = curve[lo:hi + 1], grid[lo:hi + 1]
+        if branch[0] > branch[-1]:                  # F_y falls with alpha (SAE: it does)
+            branch, angles = branch[::-1], angles[::-1]
+        saturated[i] = not branch[0] <= fy[i] <= branch[-1]
+        alpha[i] = np.interp(fy[i], branch, angles)
+    mz = np.where(fz > 0, magic_formula(tyre, fz, 0.0, alpha, gamma).mz, 0.0)
+    return alpha, mz, saturated
+
+
 # kinematic slip -----------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Slip:

@@ -3,7 +3,8 @@
 and smallest value over the cases, which case, manoeuvre and time, N), ``ranking.csv`` (the
 cases by chassis strain energy, J, with manoeuvre, time and what made the instant critical),
 ``ffrf_check.csv`` (per distilled instant: the FFRF-vs-static check, analyses/distill.py),
-``wheel_loads.csv`` (the quasi-static tyre forces, N), ``envelope.png`` (the force range per
+``wheel_loads.csv`` (the quasi-static tyre forces, N, and aligning moments, N m),
+``envelope.png`` (the force range per
 node) and ``summary.json``."""
 
 from __future__ import annotations
@@ -45,21 +46,29 @@ def write_loads(stage: Path, result, command: str = "") -> dict:
                "ffrf_energy_j", "static_energy_j", "full_fe_energy_j",
                "force_unbalance", "moment_unbalance"], checks)
     qs = result.quasi_static
-    wheel = [[c.state.name, corner, *(f"{x:.6g}" for x in f)]
+    wheel = [[c.state.name, corner, *(f"{x:.6g}" for x in f),
+              f"{c.aligning_moment.get(corner, 0.0):.6g}"]
              for c in qs.cases for corner, f in c.tyre_force.items()]
-    write_csv(stage / "wheel_loads.csv", ["case", "corner", "fx_n", "fy_n", "fz_n"], wheel)
+    write_csv(stage / "wheel_loads.csv", ["case", "corner", "fx_n", "fy_n", "fz_n", "mz_nm"],
+              wheel)
     _plot_envelope(env, stage / "envelope.png", f"{result.vehicle} ({result.variant})")
     summary = {
         "vehicle": result.vehicle, "variant": result.variant, "command": command,
         "mass_kg": qs.mass_kg, "centre_of_mass_m": qs.centre_of_mass.tolist(),
+        "steering": qs.steering,
         "cases": [{"name": c.state.name, "ax_m_per_s2": c.state.ax, "ay_m_per_s2": c.state.ay,
                    "nz": c.state.nz, "wheel_load_n": c.wheel_load,
+                   "rack_force_n": c.rack_force, "aligning_moment_nm": c.aligning_moment,
                    "inplane_acceleration": c.inplane_acceleration.tolist(),
                    "iterations": c.iterations, "stray_n": c.stray_n} for c in qs.cases],
         "ranking": rank,
         "max_force_unbalance": float(np.max(result.response.force_unbalance)),
         "batch_wall_s": result.batch_wall_s,
         "manoeuvres": [_task_summary(t) for t in result.tasks],
+        # the tasks that failed or did not complete (the command's exit code 3), and the
+        # Dask workers that died under a task (it was run again on another)
+        "failed_tasks": [t.task.label for t in result.tasks if not t.completed],
+        "worker_restarts": sum(t.restarts for t in result.tasks),
     }
     write_json(stage / "summary.json", summary)
     return summary
@@ -76,7 +85,9 @@ def _task_summary(t) -> dict:
     check, or the error."""
     out = {"label": t.task.label, "manoeuvre": t.task.manoeuvre,
            "options": {k: (v if isinstance(v, (int, float, str, bool)) else repr(v))
-                       for k, v in t.task.overrides}, "task_wall_s": t.wall_s}
+                       for k, v in t.task.overrides}, "task_wall_s": t.wall_s,
+           "status": "ok" if t.completed else "failed", "worker_restarts": t.restarts,
+           "worker": t.worker}
     if not t.ok:
         return {**out, "completed": False, "error": t.error}
     s = t.distilled.summary
