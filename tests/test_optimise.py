@@ -80,7 +80,8 @@ def test_responses_equal_the_strength_and_modal_studies(vehicle, design, sizing)
     mesh = MeshOptions(order=2, elements_per_member=design.elements_per_member)
     cases = _cases() + [twist_load_case(vehicle, design.twist_force_n)]
     st = strength.run(vehicle, cases, mesh, design.effective_length)
-    assert ev.min_rf == pytest.approx(st.minimum()["reserve_factor"], rel=1e-8)
+    # the sizing constraint covers the twist case too: compare over every case
+    assert ev.min_rf == pytest.approx(st.minimum(stiffness=True)["reserve_factor"], rel=1e-8)
     mo = modal.run_free_free(vehicle, 10, mesh)
     assert ev.frequency == pytest.approx(mo.first["torsion"][1], rel=1e-8)
     assert ev.mass == pytest.approx(build_chassis(vehicle, mesh).chassis_mass(), rel=1e-12)

@@ -113,14 +113,15 @@ class LaunchOptions(SlipOptions):
 class SkidpadOptions(SlipOptions):
     """The skidpad: ``radius`` (m, the FSAE centre line by default), ``direction``; with
     ``auto_speed`` the speed is v = sqrt(margin mu_y g R) (mu_y the tyres' peak at the static
-    load, found after the settle), else ``speed``; ``angle`` (deg) of yaw in the turn (at most
-    80 on wheels), ``steer_time`` and ``turn_step`` (s)."""
+    load, found after the settle), else ``speed``; ``angle`` (rad, as every angle inside; the
+    CLI's ``--angle`` is in degrees) of yaw in the turn (at most 80 deg on wheels),
+    ``steer_time`` and ``turn_step`` (s)."""
 
     radius: float = SKIDPAD_RADIUS
     direction: str = "right"
     auto_speed: bool = True
     margin: float = 0.9
-    angle: float = 70.0
+    angle: float = math.radians(70.0)
     steer_time: float = 0.5
     turn_step: float = 0.01
 
@@ -130,9 +131,9 @@ class SkidpadOptions(SlipOptions):
         if self.direction not in ("right", "left"):
             raise InputError(f"must be right or left, got {self.direction!r}",
                              field="direction")
-        if math.radians(self.angle) > MAX_YAW:
+        if self.angle > MAX_YAW:
             raise InputError(f"at most {math.degrees(MAX_YAW):.0f} deg on wheels, got "
-                             f"{self.angle:g}", field="angle")
+                             f"{math.degrees(self.angle):g} deg", field="angle")
 
     @property
     def signed_radius(self) -> float:
@@ -147,7 +148,7 @@ class SkidpadOptions(SlipOptions):
                                                    direction=self.direction, tyre="slip"))
         return dict(radius=self.signed_radius, rack_travel=rack,
                     steer=steer_table(vehicle, rack), margin=self.margin,
-                    angle=math.radians(self.angle), steer_time=self.steer_time,
+                    angle=self.angle, steer_time=self.steer_time,
                     turn_step=self.turn_step)
 
     def approach(self, vehicle: Vehicle) -> dict:
@@ -166,7 +167,7 @@ class BrakingInTurnOptions(SkidpadOptions):
     ``bias``) for ``brake_time`` s while the steering controller holds the radius."""
 
     margin: float = 0.8
-    angle: float = 75.0
+    angle: float = math.radians(75.0)
     decel: float = 0.5 * G
     bias: float = 0.6
     corner_time: float = 0.5
@@ -183,7 +184,7 @@ class BrakingInTurnOptions(SkidpadOptions):
         st.pop("angle")
         return TurnBraking(**self.approach(vehicle), **st, decel=self.decel, bias=self.bias,
                            corner_time=self.corner_time, brake_time=self.brake_time,
-                           brake_step=self.brake_step, angle=math.radians(self.angle))
+                           brake_step=self.brake_step, angle=self.angle)
 
 
 def run(vehicle: Vehicle, options, progress=None) -> ManoeuvreResult:

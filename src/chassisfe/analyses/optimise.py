@@ -335,18 +335,23 @@ def resized_vehicle(vehicle: Vehicle, design: Design, sizes, name: str = "optimi
 
 def _checks(vehicle: Vehicle, optimised: Vehicle, cases, design: Design) -> dict:
     """The standard studies (their default meshes) on both cars: spider twist stiffness,
-    first free-free torsion frequency, minimum reserve factor over the cases + twist."""
+    first free-free torsion frequency, minimum reserve factor over the cases + twist (the
+    optimiser's strength target covers the twist case too, so its stiffness case is counted
+    here, ``minimum(stiffness=True)``; ``chassisfe strength`` leaves it out of its minimum)
+    and over the strength cases alone."""
     out = {}
     all_cases = list(cases) + [twist.twist_load_case(vehicle, design.twist_force_n)]
     for label, v in (("initial", vehicle), ("optimised", optimised)):
         tw = twist.run(v)
         mo = modal.run_free_free(v, 10)
         st = strength.run(v, all_cases, effective_length=design.effective_length)
-        low, panel = st.minimum("tube"), st.minimum("panel")
+        low, panel = st.minimum("tube", stiffness=True), st.minimum("panel", stiffness=True)
+        strength_only = st.minimum("tube")
         out[label] = {"mass_kg": tw.mass_kg, "twist_nm_per_deg": tw.stiffness_nm_per_deg,
                       "torsion_frequency_hz": mo.first.get("torsion", (0, float("nan")))[1],
                       "min_reserve_factor": low.get("reserve_factor"),
                       "critical_member": low.get("member"), "critical_case": low.get("case"),
+                      "min_reserve_factor_strength_cases": strength_only.get("reserve_factor"),
                       "min_panel_reserve_factor": panel.get("reserve_factor"),
                       "critical_panel": panel.get("member"),
                       "critical_panel_mode": panel.get("mode")}

@@ -39,7 +39,6 @@ its wheels); in the twist and the settle, relative to the unloaded structure.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -133,7 +132,7 @@ def manoeuvre_options(vehicle: Vehicle, series: dict[str, Series], cmap: Channel
         got = skidpad_inputs(series, cmap)
         extra = {"steer_time": got.steer_time} if got.steer_time else {}
         return SkidpadOptions(speed=got.speed, auto_speed=False, radius=abs(got.radius),
-                              direction=got.direction, angle=math.degrees(got.angle),
+                              direction=got.direction, angle=got.angle,
                               **extra, **options.approach(2.0, 0.3))
     if kind == "launch":
         got = launch_inputs(series, cmap)

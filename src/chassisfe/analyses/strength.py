@@ -16,7 +16,13 @@ lambda_c = pi sqrt(2 E / S_y), Johnson's parabola P = A S_y (1 - S_y (K L / r)^2
 below it (Shigley's Mechanical Engineering Design, 10th ed., Sec. 4.12-4.13); r = sqrt(I / A).
 
 Reserve factor RF = 1 / utilisation (an RF below 1 fails). Tubes only among the beams; a
-rectangular or other section is listed as not checked.
+rectangular or other section is listed as not checked. Per member and case the governing
+station (the element end of the largest yield utilisation) is kept with its section forces,
+stress components and allowable (``Station``), so that a row can be redone by hand.
+
+A stiffness case (the Table 4.1 twist; analyses/strength_rows.case_type) is checked and
+reported like the others, but the minimum, the critical cases and the failing members are
+those of the strength cases (the design load cases) only.
 
 Composite panels (``check_panels``): for every shell element of every panel and every case,
 the centre membrane strains, curvatures and transverse shear resultants in the panel's
@@ -53,12 +59,14 @@ from ..model.loadcases import LoadCase
 from ..model.vehicle import Vehicle
 from . import chassis_loads
 from .strength_panels import Plate, inertia_normal_stress, panel_buckling
+from .strength_rows import case_type, panel_rows, tube_rows
 
 
 @dataclass
 class TubeResult:
     """Per member (one row per load case in the arrays): the yield utilisation (max von Mises
-    over the allowable), where it occurs, the buckling utilisation (0 if in tension)."""
+    over the allowable), where it occurs (``station``), the buckling utilisation (0 if in
+    tension) and its inputs."""
 
     name: str
     group: str
@@ -71,9 +79,54 @@ class TubeResult:
     compression_n: np.ndarray           # (n_cases,) most compressive axial force (<= 0)
     buckling_load_n: float
     buckling_utilisation: np.ndarray    # (n_cases,)
+    station: Station | None = None      # the yield check's governing station per case
+    buckling_length_m: float = float("nan")   # K L
+    E: float = float("nan")                   # Pa, the buckling check's modulus
+    yield_strength: float = float("nan")      # Pa, the (non-welded) yield of Johnson's curve
 
     def utilisation(self) -> np.ndarray:
         return np.maximum(self.yield_utilisation, self.buckling_utilisation)
+
+
+@dataclass
+class Station:
+    """Per case (arrays (n_cases, ...)) the station of a member whose von Mises over its
+    allowable is the largest (an element end), and the governing point round its section.
+
+    Axes: the member's local e1 runs from its first node to its second, e2 is
+    fe/beam.local_frames's reference axis made normal to e1, e3 = e1 x e2 (``axes``: the rows
+    e1, e2, e3, global; every element of a member has the same).
+    ``forces``: N, V2, V3, T, M2, M3 (N, N m) on the cut face whose outward normal is +e1,
+    i.e. what the part of the member towards its second node exerts on the part towards its
+    first (fe/beam_forces.py): N > 0 tension, M2 = int z sigma dA, M3 = -int y sigma dA.
+    The point: y = r_o cos(theta) along e2, z = r_o sin(theta) along e3 (theta from e2
+    towards e3, rad). ``stresses`` (Pa) there: N / A, the bending M2 z / I22 - M3 y / I33,
+    the torsion T r_o / J and the transverse shear (V3 cos theta - V2 sin theta) /
+    (pi r_m t), the shears tangential and positive about e1, so that von Mises is
+    sqrt((axial + bending)^2 + 3 (torsion + shear)^2) (``von_mises_pa``). The allowable used
+    (Pa) and which (strength_rows.ALLOWABLES: 0 yield, 1 welded yield, 2 yield at a weld of a
+    material without a welded value), its source, the tube's outer diameter and wall (m)."""
+
+    distance_m: np.ndarray              # (nc,) from the member's first node
+    forces: np.ndarray                  # (nc, 6)
+    theta: np.ndarray                   # (nc,)
+    stresses: np.ndarray                # (nc, 4) axial, bending, torsion, transverse shear
+    allowable_pa: np.ndarray            # (nc,)
+    allowable: np.ndarray               # (nc,) index into strength_rows.ALLOWABLES
+    allowable_source: str
+    outer_diameter: float
+    wall: float
+    axes: np.ndarray = field(default_factory=lambda: np.full((3, 3), np.nan))  # e1, e2, e3
+
+    def von_mises_pa(self) -> np.ndarray:
+        """(nc,) von Mises at the governing point from ``stresses``."""
+        a, b, t, v = self.stresses.T
+        return np.sqrt((a + b) ** 2 + 3 * (t + v) ** 2)
+
+    def point_direction(self) -> np.ndarray:
+        """(nc, 3) the unit vector from the tube's axis to the governing point, global."""
+        return (np.cos(self.theta)[:, None] * self.axes[1]
+                + np.sin(self.theta)[:, None] * self.axes[2])
 
 
 SANDWICH_MODES = ("core shear", "face wrinkling", "intracell dimpling")
@@ -120,14 +173,14 @@ class PanelResult:
         where = ("bottom", "top")[int(self.check.position[e, j])]
         return f"{k + 1} ({angle:g} deg, {where})"
 
-    def utilisation(self) -> np.ndarray:
-        """(ne,) the largest utilisation 1 / RF of each element over the cases."""
+    def utilisation(self, cases=None) -> np.ndarray:
+        """(ne,) the largest utilisation 1 / RF of each element over the cases (``cases``, a
+        boolean mask or indices, over those)."""
+        rf = self.reserve_factor()
+        if cases is not None:
+            rf = rf[:, cases]
         with np.errstate(divide="ignore"):
-            return (1.0 / self.reserve_factor()).max(axis=1)
-
-
-def _rf(value) -> float:
-    return float(value) if np.isfinite(value) else float("inf")
+            return (1.0 / rf).max(axis=1)
 
 
 @dataclass
@@ -140,55 +193,38 @@ class StrengthResult:
     response: chassis_loads.ChassisLoadResponse
     panels: list[PanelResult] = field(default_factory=list)
     criterion: str = "tsai-wu"
+    materials: dict | None = None        # the vehicle's, for the panel rows' ply strengths
 
-    def rows(self) -> list[dict]:
+    def rows(self, stiffness: bool = True) -> list[dict]:
         """One row per member and load case (a panel's row: its worst element), the lowest
-        reserve factor first."""
-        out = []
-        for t in self.tubes:
-            for j, case in enumerate(self.cases):
-                u = t.utilisation()[j]
-                mode = "buckling" if t.buckling_utilisation[j] > t.yield_utilisation[j] else \
-                    ("yield at weld" if t.at_weld[j] else "yield")
-                out.append({"kind": "tube", "member": t.name, "group": t.group,
-                            "section": t.section, "case": case.name, "mode": mode,
-                            "reserve_factor": 1.0 / u if u > 0 else float("inf"),
-                            "yield_utilisation": float(t.yield_utilisation[j]),
-                            "buckling_utilisation": float(t.buckling_utilisation[j]),
-                            "von_mises_mpa": float(t.max_von_mises_pa[j] / 1e6),
-                            "axial_n": float(t.compression_n[j]),
-                            "element": None, "ply": None, "criterion": "von Mises"})
-        for p in self.panels:
-            rf = p.reserve_factor()
-            c = p.check
-            for j, case in enumerate(self.cases):
-                e = int(np.argmin(rf[:, j]))
-                out.append({"kind": "panel", "member": p.name, "group": "panel",
-                            "section": p.layup, "case": case.name, "mode": p.mode(e, j),
-                            "reserve_factor": _rf(rf[e, j]), "yield_utilisation": None,
-                            "buckling_utilisation": None, "von_mises_mpa": None,
-                            "axial_n": None, "element": e, "ply": p.ply_label(e, j),
-                            "criterion": p.criterion,
-                            "ply_rf": _rf(c.ply_rf[e, j]),
-                            "core_shear_rf": _rf(c.core_shear_rf[e, j]),
-                            "wrinkling_rf": _rf(c.wrinkling_rf[e, j]),
-                            "dimpling_rf": _rf(c.dimpling_rf[e, j]),
-                            "interlaminar_rf": _rf(c.interlaminar_rf[e, j]),
-                            "interlaminar_mpa": float(c.interlaminar_tau[e, j] / 1e6),
-                            "flatwise_rf": _rf(c.flatwise_rf[e, j]),
-                            "buckling_rf": None if p.plate is None
-                            else _rf(p.plate.reserve_factor[j])})
+        reserve factor first (analyses/strength_rows.py); ``stiffness`` False leaves out the
+        stiffness cases' rows."""
+        out = [r for t in self.tubes for r in tube_rows(t, self.cases)]
+        out += [r for p in self.panels for r in panel_rows(p, self.cases, self.materials)]
+        if not stiffness:
+            out = [r for r in out if r["case_type"] == "strength"]
         return sorted(out, key=lambda r: r["reserve_factor"])
 
+    def case_types(self) -> list[str]:
+        """Per case ``strength`` or ``stiffness`` (strength_rows.case_type)."""
+        return [case_type(c) for c in self.cases]
+
+    def strength_cases(self) -> np.ndarray:
+        """(n_cases,) bool: the strength cases (not the stiffness ones)."""
+        return np.array([t == "strength" for t in self.case_types()], bool)
+
     def critical(self) -> dict[str, dict]:
-        """Per member its critical load case (the lowest reserve factor)."""
+        """Per member its critical strength case (the lowest reserve factor; over every
+        case when there are only stiffness cases)."""
         out = {}
-        for r in self.rows():
+        for r in self.rows(stiffness=not self.strength_cases().any()):
             out.setdefault(r["member"], r)
         return out
 
-    def minimum(self, kind: str | None = None) -> dict:
-        rows = [r for r in self.rows() if kind is None or r["kind"] == kind]
+    def minimum(self, kind: str | None = None, stiffness: bool = False) -> dict:
+        """The row of the lowest reserve factor (of ``kind``, tube or panel) over the strength
+        cases, or (``stiffness``) over every case; {} if none."""
+        rows = [r for r in self.rows(stiffness) if kind is None or r["kind"] == kind]
         return rows[0] if rows else {}
 
 
@@ -248,10 +284,41 @@ def check_tubes(vehicle: Vehicle, response: chassis_loads.ChassisLoadResponse,
         pcr = buckling_load(mat.E, mat.yield_strength, section.area,
                             min(section.i22, section.i33), effective_length * length)
         compression = np.minimum(f[..., 0].min(axis=(1, 2)), 0.0)
+        station = _station(f, vm, k, model.xyz[ends[elements]] - frame.position(member.a),
+                           weld, allow, mat, section, points, block.rotation[elements[0]])
         tubes.append(TubeResult(name, member.group, member.section, mat.name, length,
                                 flat.max(axis=1), peak.reshape(len(util), -1).max(axis=1),
-                                weld.ravel()[k], compression, pcr, np.abs(compression) / pcr))
+                                weld.ravel()[k], compression, pcr, np.abs(compression) / pcr,
+                                station, effective_length * length, float(mat.E),
+                                float(mat.yield_strength)))
     return tubes, skipped
+
+
+def _station(f, vm, k, offsets, weld, allow, mat, section, points, axes) -> Station:
+    """The Station of ``check_tubes``'s member: ``f`` (nc, ne_m, 2, 6) its section forces,
+    ``vm`` (nc, ne_m, 2, points) the von Mises stresses, ``k`` (nc,) the governing
+    (element, end) flattened, ``offsets`` (ne_m, 2, 3) the ends from the member's first
+    node, ``weld`` and ``allow`` (ne_m, 2), ``axes`` (3, 3) the member's e1, e2, e3 (every
+    element of a member has the same: fe/mesh.add_members)."""
+    nc = len(k)
+    cases = np.arange(nc)
+    forces = f.reshape(nc, -1, 6)[cases, k]                            # (nc, 6)
+    point = vm.reshape(nc, -1, vm.shape[-1])[cases, k].argmax(axis=1)
+    theta = 2 * np.pi * point / points                      # tube_stresses's angles
+    od, wall = section.dims
+    ro, rm = od / 2, od / 2 - wall / 2
+    N, V2, V3, T, M2, M3 = forces.T
+    stresses = np.stack([N / section.area,
+                         M2 * ro * np.sin(theta) / section.i22
+                         - M3 * ro * np.cos(theta) / section.i33,
+                         T * ro / section.j,
+                         (V3 * np.cos(theta) - V2 * np.sin(theta)) / (np.pi * rm * wall)], axis=1)
+    at_weld = weld.ravel()[k]
+    which = np.where(at_weld, 1 if mat.welded_yield else 2, 0)
+    source = mat.allowables_source or mat.source or f"material {mat.name}"
+    return Station(np.linalg.norm(offsets.reshape(-1, 3)[k], axis=1), forces, theta, stresses,
+                   allow.ravel()[k], which, source, float(od), float(wall),
+                   np.array(axes, float))
 
 
 def check_panels(vehicle: Vehicle, response: chassis_loads.ChassisLoadResponse,
@@ -307,4 +374,5 @@ def run(vehicle: Vehicle, cases: list[LoadCase], mesh: MeshOptions = MeshOptions
     tubes, skipped = check_tubes(vehicle, response, effective_length, points)
     panels, panel_skipped = check_panels(vehicle, response, criterion, panel_buckling)
     return StrengthResult(vehicle.name, vehicle.variant, list(cases), tubes,
-                          skipped + panel_skipped, response, panels, criterion)
+                          skipped + panel_skipped, response, panels, criterion,
+                          dict(vehicle.frame.materials))

@@ -4,6 +4,7 @@ plots of ``report/critical_plots.py``; the single-wheel bump is ``chassisfe bump
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import typer
@@ -130,7 +131,7 @@ def register(app: typer.Typer) -> None:
     def skidpad_options(radius, direction, speed, margin, angle, ramp, hold, modes, order,
                         elements, cls=analysis.SkidpadOptions, **more):
         return cls(radius=radius, direction=direction, auto_speed=speed is None,
-                   speed=speed or 10.0, margin=margin, angle=angle, ramp_time=ramp,
+                   speed=speed or 10.0, margin=margin, angle=math.radians(angle), ramp_time=ramp,
                    hold_time=hold, n_modes=modes, mesh=_mesh(order, elements), **more)
 
     def lateral(s) -> str:

@@ -15,7 +15,7 @@ from ..fe.mesh import MeshOptions
 from ..io.loadcases_file import load_loadcases
 from ..io.outdir import check_target, staged_output
 from ..report.interactive import build_report
-from ..report.strength import write_strength
+from ..report.strength import by_hand, write_strength
 from ._common import (
     abaqus_option, command_line, console, hardpoints_option, lines_option, load_any,
     material_option, nodes_option, select, stations_option, step, units_option, user_errors)
@@ -81,16 +81,26 @@ def register(app: typer.Typer) -> None:
             with step(f"writing {out}"), staged_output(out) as stage:
                 summary = write_strength(stage, result, vehicle, command_line())
                 build_report(stage, vehicle)
-        console.print(f"  minimum reserve factor {summary['minimum_reserve_factor']:.3f}: "
-                      f"{summary['critical_kind']} {summary['critical_member']} "
-                      f"({summary['critical_mode']}) in {summary['critical_case']!r}",
-                      highlight=False, markup=False)
+        def say(text: str) -> None:
+            console.print(text, highlight=False, markup=False)
+
+        if summary["minimum_reserve_factor"] is None:
+            say("  no strength (design) load cases: give --loads for them")
+        else:
+            say(f"  minimum reserve factor {summary['minimum_reserve_factor']:.3f} (strength "
+                f"cases): {summary['critical_kind']} {summary['critical_member']} "
+                f"({summary['critical_mode']}) in {summary['critical_case']!r}")
+            say(f"  {by_hand(summary['worst'][0])}")
         panel = summary["minimum_by_kind"].get("panel")
         if panel and summary["critical_kind"] != "panel":
-            console.print(f"  panels: minimum {panel['reserve_factor']:.3f}, {panel['member']} "
-                          f"element {panel['element']} ({panel['mode']}) in {panel['case']!r}",
-                          highlight=False, markup=False)
+            say(f"  panels: minimum {panel['reserve_factor']:.3f}, {panel['member']} "
+                f"element {panel['element']} ({panel['mode']}) in {panel['case']!r}")
+        below = summary["members_below_1"]
+        if below:
+            say(f"  below 1 in the strength cases: {len(below)} members "
+                f"({', '.join(below[:8])}{', ...' if len(below) > 8 else ''})")
+        if summary["stiffness_note"]:
+            say(f"  {summary['stiffness_note']}")
         if summary["not_checked"]:
-            console.print(f"  not checked: {', '.join(summary['not_checked'])}",
-                          highlight=False, markup=False)
-        console.print(f"  results in {out}", highlight=False, markup=False)
+            say(f"  not checked: {', '.join(summary['not_checked'])}")
+        say(f"  results in {out}")

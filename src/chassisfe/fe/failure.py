@@ -140,6 +140,82 @@ def ply_reserve(stress, mat, criterion: str = "tsai-wu"):
         stress, mat)
 
 
+@dataclass(frozen=True)
+class CriterionTerms:
+    """One ply stress state by one criterion, written out so that its reserve factor can be
+    redone by hand: the governing mode, its terms (name -> value, dimensionless, at the
+    ply's stresses, i.e. at R = 1), which of them are quadratic in the load factor (the rest
+    are linear), and their sums ``a`` (quadratic) and ``b`` (linear); the reserve factor is
+    the positive root of a R^2 + b R = 1 (``reserve_factor``)."""
+
+    mode: str
+    terms: dict
+    quadratic: tuple
+    a: float
+    b: float
+
+    @property
+    def reserve_factor(self) -> float:
+        return float(_quadratic_factor(self.a, self.b))
+
+    def text(self) -> str:
+        """"name = value; ..." (quadratic terms marked by their squares in the name)."""
+        return "; ".join(f"{k} = {v:.6g}" for k, v in self.terms.items())
+
+
+def criterion_terms(stress, mat, criterion: str = "tsai-wu") -> CriterionTerms:
+    """The terms of ``criterion`` (CRITERIA; module docstring) at one ply stress state
+    (sigma1, sigma2, tau12) of material ``mat``: for Tsai-Wu all six (a = F11 s1^2 + F22
+    s2^2 + F66 t12^2 + 2 F12 s1 s2, b = F1 s1 + F2 s2); for Hashin the governing mode's
+    (the smaller of the fibre and matrix factors); for maximum stress the three ratios, b
+    the largest (a = 0)."""
+    s1, s2, t = (float(x) for x in stress)
+    xt, xc, yt, yc, s = _strengths(mat)
+    if criterion == "tsai-wu":
+        F1, F2, F11, F22, F66, F12 = tsai_wu_coefficients(mat)
+        terms = {"F1 s1": F1 * s1, "F2 s2": F2 * s2, "F11 s1^2": F11 * s1 ** 2,
+                 "F22 s2^2": F22 * s2 ** 2, "F66 t12^2": F66 * t ** 2,
+                 "2 F12 s1 s2": 2 * F12 * s1 * s2}
+        quadratic = ("F11 s1^2", "F22 s2^2", "F66 t12^2", "2 F12 s1 s2")
+        mode = PLY_MODES[int(tsai_wu(np.array([s1, s2, t]), mat)[1])]
+    elif criterion == "hashin":
+        modes = {}
+        if s1 >= 0:
+            modes["fibre tension"] = ({"(s1/Xt)^2": (s1 / xt) ** 2, "(t12/S)^2": (t / s) ** 2},
+                                      ("(s1/Xt)^2", "(t12/S)^2"))
+        else:
+            modes["fibre compression"] = ({"-s1/Xc": -s1 / xc}, ())
+        if s2 >= 0:
+            modes["matrix tension"] = ({"(s2/Yt)^2": (s2 / yt) ** 2, "(t12/S)^2": (t / s) ** 2},
+                                       ("(s2/Yt)^2", "(t12/S)^2"))
+        else:          # S_T = S12 (``hashin``'s default)
+            modes["matrix compression"] = (
+                {"(s2/(2 S_T))^2": (s2 / (2 * s)) ** 2,
+                 "((Yc/(2 S_T))^2 - 1) s2/Yc": ((yc / (2 * s)) ** 2 - 1) * s2 / yc,
+                 "(t12/S)^2": (t / s) ** 2}, ("(s2/(2 S_T))^2", "(t12/S)^2"))
+
+        def factor(item):
+            terms, quad = item[1]
+            return float(_quadratic_factor(sum(v for k, v in terms.items() if k in quad),
+                                           sum(v for k, v in terms.items() if k not in quad)))
+        fibre, matrix = list(modes.items())
+        mode, (terms, quadratic) = fibre if factor(fibre) <= factor(matrix) else matrix
+    elif criterion == "max-stress":
+        terms = {("s1/Xt" if s1 >= 0 else "-s1/Xc"): s1 / xt if s1 >= 0 else -s1 / xc,
+                 ("s2/Yt" if s2 >= 0 else "-s2/Yc"): s2 / yt if s2 >= 0 else -s2 / yc,
+                 "|t12|/S": abs(t) / s}
+        quadratic = ()
+        mode = PLY_MODES[int(max_stress(np.array([s1, s2, t]), mat)[1])]
+        top = max(terms.values())
+        return CriterionTerms(mode, terms, quadratic, 0.0, top)
+    else:
+        raise InputError(f"unknown criterion {criterion!r} (one of {', '.join(CRITERIA)})",
+                         field="criterion")
+    a = sum(v for k, v in terms.items() if k in quadratic)
+    b = sum(v for k, v in terms.items() if k not in quadratic)
+    return CriterionTerms(mode, terms, tuple(quadratic), float(a), float(b))
+
+
 def wrinkling_stress(E_face: float, E_core: float, G_core: float) -> float:
     """Hoff & Mautner's face wrinkling stress 0.5 (E_f E_c G_c)^(1/3) (module docstring)."""
     return 0.5 * np.cbrt(E_face * E_core * G_core)
@@ -214,6 +290,7 @@ class LaminateCheck:
     interlaminar_tau: np.ndarray | None = None    # (ne, nc) the largest interface shear, Pa
     interface: np.ndarray | None = None           # (ne, nc) between plies k and k + 1
     flatwise_rf: np.ndarray | None = None         # (ne, nc) core flatwise compression
+    ply_stress: np.ndarray | None = None          # (ne, nc, 3) the worst ply's s1, s2, t12, Pa
 
 
 def check_laminate(lam: Laminate, eps0, kappa, Q, criterion: str = "tsai-wu",
@@ -240,10 +317,12 @@ def check_laminate(lam: Laminate, eps0, kappa, Q, criterion: str = "tsai-wu",
     ply, position = np.divmod(worst, 2)
     ply_rf = np.take_along_axis(flat, worst[..., None], -1)[..., 0]
     ply_mode = np.take_along_axis(mode.reshape(shape + (-1,)), worst[..., None], -1)[..., 0]
+    worst_stress = np.take_along_axis(stress.reshape(shape + (-1, 3)), worst[..., None, None],
+                                      -2)[..., 0, :]
     inf = np.full(shape, np.inf)
     ils = interlaminar_shear(lam, Q, mats)
     through = dict(interlaminar_rf=ils.reserve_factor, interlaminar_tau=ils.tau,
-                   interface=ils.interface)
+                   interface=ils.interface, ply_stress=worst_stress)
     sw = sandwich_of(lam, materials)
     if sw is None:
         return LaminateCheck(ply_rf, ply, position, ply_mode, inf, inf, inf,

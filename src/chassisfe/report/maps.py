@@ -100,7 +100,8 @@ def strength_sections(folder: Path) -> list[tuple[str, str]]:
         line={"color": col, "width": 7, "cmin": 0.0, "cmax": 3.0,
               "colorscale": [[0, "#b42318"], [1 / 3, "#f79009"], [0.5, "#fedf89"],
                              [1, "#1a7f37"]],
-              "colorbar": {"title": {"text": "reserve factor (min over cases, 3+ green)"}}},
+              "colorbar": {"title": {"text": "reserve factor (min over the strength cases, "
+                                             "3+ green)"}}},
         hoverinfo="skip"))
     fig.update_layout(scene=SCENE, height=600, margin={"l": 0, "r": 0, "t": 30, "b": 0},
                       title=f"reserve factor per tube (lowest {rf.min():.3f})")
