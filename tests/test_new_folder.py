@@ -1,8 +1,10 @@
 """``chassisfe new``: a starting vehicle folder from a frame and a hardpoint table."""
 
 import numpy as np
+import yaml
 from cli_runner import run_cli as _run
 
+from chassisfe.io.design_file import load_design
 from chassisfe.io.vehicle_folder import load_vehicle
 from paths import EXAMPLE, ROOT
 
@@ -16,9 +18,9 @@ def test_new_folder_from_node_line_files_loads_and_checks(tmp_path):
     _run(["new", str(folder), "--nodes", str(EXAMPLE / "nodes.inp"), "--lines",
           str(EXAMPLE / "lines.inp"), "--units", "in", "--hardpoints",
           str(CAR / "hardpoints.csv")])
-    assert sorted(p.name for p in folder.iterdir()) == ["hardpoints.csv", "lines.inp",
-                                                        "nodes.inp", "suspension.yaml",
-                                                        "vehicle.yaml"]
+    assert sorted(p.name for p in folder.iterdir()) == ["design.yaml", "hardpoints.csv",
+                                                        "lines.inp", "nodes.inp",
+                                                        "suspension.yaml", "vehicle.yaml"]
     v = load_vehicle(folder)
     ref = load_vehicle(CAR)
     for c in ref.suspension.corners:
@@ -53,3 +55,40 @@ def test_new_writes_nothing_when_the_table_is_bad(tmp_path):
                    "--hardpoints", str(bad)], 2)
     assert f"{bad}:1: units: the unit is not given" in result.output
     assert not folder.exists() and not list(tmp_path.glob(".mycar*"))
+
+
+def test_new_from_a_deck_writes_allowables_and_a_design_the_chain_reads(tmp_path):
+    """A deck's *MATERIAL has no strengths: new gives a steel the FSAE rules' allowables
+    (F.3.4.2), so strength runs on the folder as written (it stopped with 'material ... has no
+    yield strength'), and writes a design.yaml that reads against the frame, each group held
+    to the largest F.3.4.1 size it meets now (the fsae2012 example's hand-made rules)."""
+    folder = tmp_path / "mycar"
+    result = _run(["new", str(folder), "--abaqus", str(CAR / "frame.inp"), "--units", "mm",
+                   "--hardpoints", str(CAR / "hardpoints.csv")])
+    assert "allowables.STEEL4130: the FSAE rules' steel" in result.output
+    v = load_vehicle(folder)
+    steel = v.frame.materials["STEEL4130"]
+    assert (steel.yield_strength, steel.welded_yield) == (305e6, 180e6)
+    assert "F.3.4.2" in steel.allowables_source
+    spec = load_design(folder / "design.yaml", v.frame, [])
+    rules = {g.name: g.rule for g in spec.groups}
+    hand = yaml.safe_load((EXAMPLE / "design.yaml").read_text())["groups"]
+    for name, group in hand.items():       # the deck's ELSETs are <group>_<section key>
+        if name in ("REAR_RAILS", "REAR_SIDE", "FB_BRACE"):
+            continue                        # split by section; FB_BRACE: C here, none there
+        mine = [r for k, r in rules.items() if k.rsplit("_", 1)[0] == name]
+        assert mine == [group.get("rule")], name
+    assert {s.od for s in spec.catalogue} >= {m.dims[0] for m in v.frame.sections.values()}
+    _run(["strength", str(folder), "--out", str(tmp_path / "s")])
+
+
+def test_no_allowables_are_guessed_for_a_material_that_is_not_steel():
+    from dataclasses import replace
+
+    from chassisfe.io.starter_design import starter_allowables
+
+    frame = load_vehicle(CAR).frame
+    alu = replace(frame.materials["STEEL4130"], E=69e9, rho=2700.0, yield_strength=None,
+                  welded_yield=None, ultimate_strength=None, welded_ultimate=None)
+    out, notes = starter_allowables(frame.replace(materials={"STEEL4130": alu}))
+    assert out == {} and "none written for STEEL4130" in notes[0]

@@ -13,7 +13,7 @@ from ..io.outdir import check_target, staged_output
 from ..io.vehicle_folder import load_vehicle
 from ..report.datasets import save
 from ..report.interactive import build_report
-from ..report.manoeuvre_plots import plot_all
+from ..report.manoeuvre_plots import pickup_axles, plot_all
 from ..report.summary import write_json
 from ._common import command_line, console, exit_code, option_errors, say, step, user_errors
 
@@ -65,7 +65,8 @@ def register(app: typer.Typer) -> None:
             result = _run_with_progress(analysis, vehicle, options)
             with step(f"writing {out}"), staged_output(out) as stage:
                 save(result.dataset, stage / "history.nc")
-                plot_all(result.dataset, stage, f"{vehicle.name} ({vehicle.variant})")
+                plot_all(result.dataset, stage, f"{vehicle.name} ({vehicle.variant})",
+                         pickup_axles(vehicle))
                 summary = result.summary()
                 summary["command"] = command_line()
                 summary["occupants"] = list(vehicle.occupants.names)

@@ -33,7 +33,8 @@ def register(app: typer.Typer) -> None:
     ):
         """Write a starting vehicle folder to edit: the frame's files and the hardpoint table
         copied in, vehicle.yaml (stations derived, corners from the table) and
-        suspension.yaml (the table's layout; springs, tyres and sections to edit)."""
+        suspension.yaml (the table's layout; springs, tyres and sections to edit), the
+        allowables of a steel deck material and design.yaml (the optimiser's groups)."""
         with user_errors():
             if folder.is_dir() and any(folder.iterdir()) and not force:
                 raise InputError("exists and is not empty: give --force to replace it",
@@ -50,5 +51,5 @@ def register(app: typer.Typer) -> None:
                 f"{', '.join(made['corners'])}, rack on {', '.join(made['rack']) or '-'}; "
                 f"edit {folder / 'suspension.yaml'} (its placeholders: the list at its "
                 f"top), then chassisfe check {folder}")
-            for line in made["layout"]:
+            for line in made["layout"] + made["notes"]:
                 say(f"  {line}")

@@ -3,7 +3,9 @@ docs/own-car.md "A new vehicle folder"): the frame's files and the table copied 
 ``vehicle.yaml`` with the twist stations derived by the rule of :mod:`chassisfe.model.layout`
 and the corners' wheel centres and spider pickups from the table, and a ``suspension.yaml``
 naming the table, its layout read off the table's roles, its springs, tyres, masses and
-sections placeholders marked ``EDIT``. The caller stages the folder (io/outdir.py) and reads
+sections placeholders marked ``EDIT``; the ``allowables:`` of a tube material without
+strengths and a ``design.yaml`` (io/starter_design.py), so that ``strength`` and ``optimise``
+run on the folder as written. The caller stages the folder (io/outdir.py) and reads
 it back before it is swapped in, so a folder that would not load is never written.
 """
 
@@ -22,6 +24,7 @@ from ..model.spider import spread
 from ..units import length_factor
 from .bare_frame import table_corners
 from .hardpoint_table import HardpointTable, read_hardpoint_table
+from .starter_design import starter_allowables, starter_design
 from .starter_layout import axle_layout
 
 # Placeholders a team replaces with its own numbers (the fsae2012 example's, Table 3.2).
@@ -75,6 +78,9 @@ def write_starter(stage: Path, name: str, frame: Frame, frame_files: dict[str, P
                                     "pickups": list(c.pickups)}
                            for c in corners.values()},
                "suspension": "suspension.yaml"}
+    allowables, other = starter_allowables(frame)
+    if allowables:
+        vehicle["allowables"] = allowables
     axles, notes = {}, []
     for corner in table.corners():
         if table.axle(corner) not in axles:
@@ -96,8 +102,12 @@ def write_starter(stage: Path, name: str, frame: Frame, frame_files: dict[str, P
                                   "mounts": list(dict.fromkeys(mounts))}
     head = ("# Written by chassisfe new: a starting point to edit (docs/vehicle-format.md,\n"
             "# docs/own-car.md). Stations derived: " + RULE + ";\n"
-            "# corners from the hardpoint table.\n")
+            "# corners from the hardpoint table.\n"
+            + "".join(f"# {n}\n" for n in other if n.startswith("allowables")))
     (stage / "vehicle.yaml").write_text(head + yaml.safe_dump(vehicle, sort_keys=False))
+    design, more = starter_design(frame)
+    (stage / "design.yaml").write_text(design)
+    other += more
     (stage / "suspension.yaml").write_text(
         "# Written by chassisfe new. EDIT the springs, tyres, masses, camber, the rack's\n"
         "# mounts (the frame nodes nearest the front tie rods' inner ends) and the sections.\n"
@@ -105,4 +115,5 @@ def write_starter(stage: Path, name: str, frame: Frame, frame_files: dict[str, P
         + "".join(f"#   {n}\n" for n in notes)
         + yaml.safe_dump(suspension, sort_keys=False))
     return {"stations": len(stations), "corners": tuple(corners),
-            "rack": suspension.get("rack", {}).get("mounts", []), "layout": notes}
+            "rack": suspension.get("rack", {}).get("mounts", []), "layout": notes,
+            "notes": other}

@@ -34,8 +34,33 @@ def _velocity_step(ds):
     return t <= ds.attrs["hold_end_s"] + 1e-9
 
 
-def plot_all(ds, out: Path, name: str = "") -> list[Path]:
-    """Every figure of a run; returns the files written."""
+def pickup_axles(vehicle) -> dict[str, str]:
+    """Chassis pickup -> its axle (front, rear): every corner's pickups on frame nodes and off
+    them, the rack's mounts front."""
+    out = {}
+    suspension = vehicle.suspension
+    for c in suspension.corners:
+        for node in list(c.chassis_nodes.values()) + list(c.off_frame_points()):
+            out.setdefault(node, c.axle)
+    if suspension.rack is not None:
+        for node in suspension.rack.mounts:
+            out.setdefault(node, "front")
+    return out
+
+
+def _front(pickup: str, axle_of) -> bool:
+    """A pickup of the front axle: by ``axle_of`` (pickup -> axle) when it names it, else by
+    its name (an off-frame pickup's ``LF.``/``RF.`` corner, a thesis node's F or RACK)."""
+    if axle_of and pickup in axle_of:
+        return axle_of[pickup] == "front"
+    return pickup.startswith(("F", "RACK", "LF.", "RF."))
+
+
+def plot_all(ds, out: Path, name: str = "", axle_of=None) -> list[Path]:
+    """Every figure of a run; returns the files written. ``axle_of`` (pickup -> front or
+    rear) splits the pickups' figures by axle (a deck's ``N<k>`` nodes say nothing by name).
+    An off-frame pickup's elastic displacement is that of the frame node it is anchored to
+    (the dataset's ``anchored_pickups``), where the multibody chassis holds it."""
     out = Path(out)
     files = []
     t = ds["time"].values
@@ -115,8 +140,10 @@ def plot_all(ds, out: Path, name: str = "") -> list[Path]:
         files.append(_save(fig, out / "fig_6_9_bulkhead_displacement.png"))
 
     pickups = [str(p) for p in ds["pickup"].values]
-    front = [p for p in pickups if p.startswith(("F", "RACK"))]
+    front = [p for p in pickups if _front(p, axle_of)]
     rear = [p for p in pickups if p not in front]
+    anchored = dict(item.split(" -> ") for item in
+                    ds.attrs.get("anchored_pickups", "").split("; ") if " -> " in item)
     for group, label, fname in ((front, "front", "fig_6_10_front_pickups.png"),
                                 (rear, "rear", "fig_6_11_rear_pickups.png")):
         if not group:
@@ -124,8 +151,12 @@ def plot_all(ds, out: Path, name: str = "") -> list[Path]:
         fig, ax = plt.subplots(figsize=(8, 4.5))                 # Figs. 6.10, 6.11
         _many(ax, len(group))
         for p in group:
-            k = nodes.index(p)
-            ax.plot(t[w], 1e3 * ds["node_e"].values[w, k, 1], label=p)
+            node = anchored.get(p, p)
+            if node not in nodes:
+                continue
+            k = nodes.index(node)
+            ax.plot(t[w], 1e3 * ds["node_e"].values[w, k, 1],
+                    label=p if node == p else f"{p} (at {node})")
         ax.set_xlabel("time (s)")
         ax.set_ylabel("elastic y displacement (mm)")
         ax.set_title(f"{title}{label} suspension pickups, y (Figs. 6.10/6.11)")
