@@ -17,7 +17,7 @@ from chassis_balance import force_imbalance
 
 from chassisfe.analyses.bump import BumpOptions, run
 from chassisfe.analyses.distill import TOLERANCE, distill
-from chassisfe.analyses.loads import make_tasks, run_batch
+from chassisfe.analyses.loads import Task, make_tasks, run_batch
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle
 from chassisfe.mbd.contract import SolverSettings
@@ -175,7 +175,11 @@ def test_static_and_cruising_states_match_their_static_cases(which, request):
 
 
 def test_dask_batch_reports_a_failing_task_and_keeps_the_other(vehicle):
-    tasks = make_tasks(["bump"], {"speed": [11.176, -1.0]}, dict(SHORT))
+    """A task that fails in its worker (here: options make_tasks would refuse up front,
+    given as a Task directly) is reported with its one-line error; the other is kept."""
+    good = make_tasks(["bump"], {"speed": [11.176]}, dict(SHORT))[0]
+    bad = Task("bump speed=-1.0", "bump", tuple({**dict(good.overrides), "speed": -1.0}.items()))
+    tasks = [good, bad]
     seen = []
     results = run_batch(vehicle, tasks, n_workers=2,
                         progress=lambda r, done, total: seen.append((r.task.label, done)))
@@ -184,3 +188,32 @@ def test_dask_batch_reports_a_failing_task_and_keeps_the_other(vehicle):
     assert good.ok and good.distilled.cases and good.distilled.summary["completed"]
     assert not bad.ok and "speed" in bad.error and "InputError" in bad.error
     assert sorted(d for _, d in seen) == [1, 2]
+
+
+def test_the_drive_torque_on_the_frame_is_in_the_slip_tyre_cases(vehicle):
+    """Braking on the slip tyre (short): the speed ramp's drive torque is reacted on the
+    chassis's floating frame (engine and differential), which no pickup carries; the distilled
+    cases carry it as an angular acceleration (alpha - J^-1 T), so the recorded loads balance
+    the chassis (1001 N m of moment left in the ramp without it, 0.28 of the largest pickup
+    load times the chassis's size) and the FFRF body's dynamic part at the ramp's instant is
+    small (measured 0.4-2.8 %)."""
+    from chassisfe.analyses import critical
+
+    r = critical.run(vehicle, critical.BrakingOptions(
+        speed=5.0, ramp_time=0.8, hold_time=0.1, end_speed=3.0, n_modes=10, mesh=COARSE))
+    assert r.completed
+    m, ds = r.record.manoeuvre, r.dataset
+    t = ds["time"].values
+    ramp = (t > m.ramp_start + 0.1) & (t < m.ramp_start + m.ramp_time - 0.1)
+    torque = np.linalg.norm(ds["frame_torque"].values[ramp], axis=1)
+    assert torque.min() > 100.0                        # N m: m a r of the ramp, ~1000
+    middle = m.ramp_start + 0.5 * m.ramp_time
+    d = distill(r, extra_times=(m.gravity_time, middle))
+    case = min(d.cases, key=lambda c: abs(c.time_s - middle))
+    assert np.linalg.norm(case.case.source["frame_torque_nm"]) > 100.0
+    assert case.moment_unbalance < 1e-4                # measured 2e-6
+    # elsewhere the chassis's elastic inertia (which the frame's Euler equations leave out)
+    # is what remains: measured up to 2.8e-4 in moment, as on the coarse bumps (~2e-3)
+    assert max(c.moment_unbalance for c in d.cases) < 2e-3
+    assert max(c.force_unbalance for c in d.cases) < 1e-5
+    assert case.ffrf_vs_basis_static < TOLERANCE

@@ -17,7 +17,10 @@ multibody vehicle it ran on (``result.vehicle_mbd``), after the run:
    node; the chassis's rigid-body acceleration, angular acceleration and angular velocity, and
    gravity. The speed drive (Table 6.2) pushes on the chassis frame's translation, a
    mass-proportional load: it enters as the acceleration a - F_drive / m (the source keeps
-   both);
+   both); likewise a torque on the floating frame (``frame_torque``: the reaction of the
+   slip-tyre manoeuvres' drive torque, engine and differential) enters as the angular
+   acceleration alpha - J^-1 T (J the chassis's inertia about its centre of mass), so the
+   case carries it as the FFRF body does, on its rigid-body coordinates only;
    An off-frame pickup's load is named by its own node (``LF.CHASSIS.FUCAF``), which the FE
    chassis ties to its tube or bracket; on the condensed chassis it acts at the frame node its
    marker is anchored to, with the lever (``mbd/offframe.py``);
@@ -53,7 +56,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 
-from ..assembly.loads import balanced
+from ..assembly.loads import balanced, rigid_inertia
 from ..errors import LoadBalanceError
 from ..fe.coupling import distributing_coupling
 from ..mbd.flexible import nearby_mesh_nodes
@@ -225,11 +228,20 @@ def load_case_at(vm: VehicleMBD, ds, i: int, name: str, reasons=()) -> LoadCase:
     return load_parts_at(vm, ds, i, name, reasons)[0]
 
 
-def load_parts_at(vm: VehicleMBD, ds, i: int, name: str, reasons=()):
+def rigid_body_inertia(vm: VehicleMBD) -> np.ndarray:
+    """(6, 6) the bare FE chassis's rigid-body inertia about its centre of mass in its own
+    axes (``assembly/loads.rigid_inertia``): a (da, dalpha) gives the body load resultant
+    -A (da, dalpha)."""
+    model = vm.fe.bare_chassis.model
+    return rigid_inertia(model, model.centre_of_mass())
+
+
+def load_parts_at(vm: VehicleMBD, ds, i: int, name: str, reasons=(), inertia=None):
     """The load case and its parts as the multibody model applies them: a list of (node,
     six load components, on a rigid marker?) for the condensed check, where a node can carry
     a point force (a spherical joint) and a load on a rigid marker (an engine mount) at once,
-    which the case's one load per node merges."""
+    which the case's one load per node merges; ``inertia`` (:func:`rigid_body_inertia`,
+    computed here when needed) turns a frame torque into its angular acceleration."""
     R = _rotation(ds, i)
     loads: dict[str, np.ndarray] = {}
     parts: list[tuple[str, np.ndarray, bool]] = []
@@ -266,18 +278,28 @@ def load_parts_at(vm: VehicleMBD, ds, i: int, name: str, reasons=()):
             add(place, np.concatenate([f, m]), True)
     drive = float(ds["drive_force"].values[i]) if "drive_force" in ds else 0.0
     a = R.T @ (ds["chassis_a"].values[i] - np.array([drive, 0.0, 0.0]) / vm.chassis_mass)
+    alpha = R.T @ ds["chassis_alpha"].values[i]
+    torque = (R.T @ ds["frame_torque"].values[i] if "frame_torque" in ds else np.zeros(3))
+    if np.any(torque):         # carried by the body load: -A (da, dalpha) = (0, T)
+        A = rigid_body_inertia(vm) if inertia is None else inertia
+        x = np.linalg.solve(A, np.concatenate([np.zeros(3), torque]))
+        a, alpha = a - x[:3], alpha - x[3:]
     g = R.T @ np.asarray(vm.options.gravity, dtype=float)
     t = float(ds["time"].values[i])
     source = {"kind": "manoeuvre", "manoeuvre": str(ds.attrs.get("manoeuvre", "")),
               "time_s": t, "critical": "; ".join(reasons), "axes": "chassis frame",
               "drive_force_n": drive,
               "frame_acceleration": [float(x) for x in R.T @ ds["chassis_a"].values[i]]}
+    if np.any(torque):
+        source["frame_torque_nm"] = [float(x) for x in torque]
+        source["frame_angular_acceleration"] = [
+            float(x) for x in R.T @ ds["chassis_alpha"].values[i]]
     six = rigid | {str(k).split(":", 1)[1] for k in ds["attachment"].values
                    if not str(k).endswith(":coupling")}
     case = LoadCase(name, {n: tuple(float(x) for x in (v if n in six else v[:3]))
                            for n, v in loads.items()},
                     tuple(float(x) for x in a),
-                    tuple(float(x) for x in R.T @ ds["chassis_alpha"].values[i]),
+                    tuple(float(x) for x in alpha),
                     tuple(float(x) for x in R.T @ ds["chassis_omega"].values[i]),
                     tuple(float(x) for x in g), source)
     return case, parts
@@ -377,8 +399,10 @@ def distill(result: ManoeuvreResult, label: str | None = None, extra_times=(),
     ds = result.dataset
     label = label or result.record.manoeuvre.name
     instants = critical_instants(vm, ds, extra_times)
-    both = [load_parts_at(vm, ds, i, f"{label} t={ds['time'].values[i]:.4f}s", reasons)
-            for i, reasons in instants]
+    inertia = (rigid_body_inertia(vm) if "frame_torque" in ds
+               and np.any(ds["frame_torque"].values) else None)
+    both = [load_parts_at(vm, ds, i, f"{label} t={ds['time'].values[i]:.4f}s", reasons,
+                          inertia) for i, reasons in instants]
     chassis = vm.fe.bare_chassis.model
     centre, M = chassis.centre_of_mass(), chassis.mass()
     pickups = set(str(p) for p in ds["pickup"].values)

@@ -107,19 +107,26 @@ def require_balance(model: FEModel, cases, centre, mass=None,
     return out
 
 
+def rigid_inertia(model: FEModel, centre, mass=None) -> np.ndarray:
+    """(6, 6) R^T M R, R the rigid-body fields about ``centre``: the resultant force and
+    moment (about ``centre``) of the body load of a rigid-body acceleration (a, alpha) is
+    -R^T M R (a, alpha) (``body_field``, rotary inertia included)."""
+    M = model.mass() if mass is None else mass
+    R = model.rigid_body_fields(about=centre)
+    return R.T @ (M @ R)
+
+
 def balanced(model: FEModel, case: LoadCase, centre, mass=None) -> tuple[LoadCase, Balance]:
     """``case`` with the rigid-body acceleration of the chassis (a, alpha about ``centre``)
-    that its loads give it exactly: the x = (da, dalpha) with R^T (F - M R_t x) = 0, R_t the
-    rigid-body fields' translations (the body load acts on the translational DOFs). For a
-    case recorded from a multibody run, whose frame acceleration balances its loads only to
-    the solver's tolerance and without the chassis's elastic inertia; returns the case and
-    the :class:`Balance` it had before (what the correction took)."""
+    that its loads give it exactly: the x = (da, dalpha) with R^T (F - M R x) = 0, R the
+    rigid-body fields about ``centre`` (the body field of a rigid-body acceleration is R x,
+    its rotations included: ``body_field``). For a case recorded from a multibody run, whose
+    frame acceleration balances its loads only to the solver's tolerance and without the
+    chassis's elastic inertia; returns the case and the :class:`Balance` it had before (what
+    the correction took)."""
     M = model.mass() if mass is None else mass
     before = balance(model, case, centre, M)
-    R = model.rigid_body_fields(about=centre)
-    Rt = R.reshape(model.n_nodes, DOFS_PER_NODE, 6).copy()
-    Rt[:, 3:, :] = 0.0
-    x = np.linalg.solve(R.T @ (M @ Rt.reshape(-1, 6)),
+    x = np.linalg.solve(rigid_inertia(model, centre, M),
                         np.concatenate([before.force, before.moment]))
     a = np.asarray(case.acceleration) + x[:3]
     alpha = np.asarray(case.angular_acceleration) + x[3:]

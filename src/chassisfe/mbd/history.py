@@ -158,6 +158,10 @@ def attach_recorder(vm: VehicleMBD, nodes) -> Recorder:
                     storeInternal=True, writeToFile=False)), (key,))
     if vm.steer_hold is not None:
         rec.add("steer_hold", obj(vm.steer_hold, out.ForceLocal))
+        if vm.steer_hold_marker is not None:     # its force's axes, with the elastic rotation
+            rec.add("steer_hold_frame", sensor(eii.SensorMarker(
+                markerNumber=vm.steer_hold_marker, outputVariableType=out.RotationMatrix,
+                storeInternal=True, writeToFile=False)))
     if vm.drive is not None:
         rec.add("drive", obj(vm.drive, out.Force))
     for name, mc in vm.connectors.items():
@@ -226,9 +230,14 @@ def pickup_forces(rec: Recorder) -> dict[str, np.ndarray]:
                 f0 = np.einsum("nij,nj->ni", frame, rec.array("joint_behaviour", (name,)))
                 total += f0 if side == "a" else -f0
         out[pickup] = total
+    # the hold's force in its chassis marker's axes: recorded, so with the chassis's elastic
+    # rotation there (the floating frame's alone misdirects a steering force of ~200 N by
+    # ~1e-3 rad: 0.2 N of unbalance in the skidpad, 2e-4 of its largest pickup load)
+    hold_frame = (rec.array("steer_hold_frame").reshape(n, 3, 3)
+                  if ("steer_hold_frame", ()) in rec.data else R @ _steer_frame(vm))
     for mount, share in _steer_hold_shares(vm):
         f1 = DYNAMIC_JOINT_SIGN * rec.array("steer_hold")       # force on the rack (marker 1)
-        out[mount] = out[mount] - share * np.einsum("nij,nj->ni", R @ _steer_frame(vm), f1)
+        out[mount] = out[mount] - share * np.einsum("nij,nj->ni", hold_frame, f1)
     return out
 
 
@@ -383,6 +392,9 @@ def pickup_forces_now(vm: VehicleMBD) -> dict[str, np.ndarray]:
         out[pickup] = out.get(pickup, np.zeros(3)) + f
     if vm.steer_hold is not None and vm.mbs.GetObjectParameter(vm.steer_hold, "activeConnector"):
         f1 = np.asarray(vm.mbs.GetObjectOutput(vm.steer_hold, exu.OutputVariableType.ForceLocal))
+        frame = (np.asarray(vm.mbs.GetMarkerOutput(vm.steer_hold_marker,
+                                                   exu.OutputVariableType.RotationMatrix))
+                 .reshape(3, 3) if vm.steer_hold_marker is not None else R @ _steer_frame(vm))
         for mount, share in _steer_hold_shares(vm):
-            out[mount] = out[mount] - share * (R @ _steer_frame(vm) @ f1)
+            out[mount] = out[mount] - share * (frame @ f1)
     return out

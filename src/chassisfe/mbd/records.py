@@ -101,6 +101,11 @@ def history_dataset(vm: VehicleMBD, record: RunRecord) -> xr.Dataset:
         "drive_force": Variable(("time",), drive_force(rec) if n else np.zeros(0), "N",
                                 "the speed drive's force on the chassis frame along global x "
                                 "(a mass-proportional load on the chassis; zero while off)"),
+        "frame_torque": Variable(("time", "axis"), frame_torque(vm, t), "N m",
+                                 "torque on the chassis floating frame, global axes: the "
+                                 "reaction of a drive torque on the wheels (engine and "
+                                 "differential; a rigid-body load on the chassis, which no "
+                                 "pickup carries; zero without one)"),
         "modal_q": Variable(("time", "mode"), q, "1",
                             "FFRF modal coordinates of the chassis (elastic displacement = "
                             "basis x q; M-orthonormal basis, so q is in sqrt(kg) m)"),
@@ -134,6 +139,21 @@ def history_dataset(vm: VehicleMBD, record: RunRecord) -> xr.Dataset:
     })
     ds.attrs.update(m.attributes(record))
     return ds
+
+
+def frame_torque(vm: VehicleMBD, t: np.ndarray) -> np.ndarray:
+    """(time, 3) the torques on the chassis's floating frame at the sample times ``t``, summed
+    (global axes, N m): the drive reactions logged by ``tyre_force.add_rear_drive``, zero
+    before each drive's first step."""
+    out = np.zeros((len(t), 3))
+    for log in vm.user.get("frame_torques", ()):
+        if not log:
+            continue
+        times = np.array([x for x, _ in log])
+        values = np.array([v for _, v in log], dtype=float).reshape(len(log), 3)
+        for k in range(3):
+            out[:, k] += np.interp(t, times, values[:, k], left=0.0)
+    return out
 
 
 def spring_and_tyre_events(vm: VehicleMBD, ds: xr.Dataset) -> list[Event]:

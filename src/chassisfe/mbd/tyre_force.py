@@ -224,7 +224,9 @@ def couple_drive_to_chassis(vm: VehicleMBD, wheel_loads) -> None:
 def add_rear_drive(vm: VehicleMBD, wheels: dict[str, Wheel], drive: SpeedDrive,
                    driven: tuple[str, ...]) -> list[int]:
     """Half the controller's torque on each driven wheel about its spin axis (forward), the
-    sum reacted on the chassis's floating frame; returns the wheels' torque loads."""
+    sum reacted on the chassis's floating frame; returns the wheels' torque loads. The
+    reaction is logged per time step in ``vm.user['frame_torques']`` (the standard history
+    ``frame_torque``, ``mbd/records.py``: no pickup carries it, so a load case must)."""
     import exudyn.itemInterface as eii
 
     mbs = vm.mbs
@@ -241,10 +243,17 @@ def add_rear_drive(vm: VehicleMBD, wheels: dict[str, Wheel], drive: SpeedDrive,
             markerNumber=wheels[c].marker, loadVector=[0, 0, 0],
             loadVectorUserFunction=wheel_torque)))
     frame = mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=vm.chassis_node))
+    log: list[tuple[float, np.ndarray]] = []       # (t, torque on the frame), the last per t
+    vm.user.setdefault("frame_torques", []).append(log)
 
     def reaction(mbs, t, load):
         a = np.mean([axis(mbs, c) for c in driven], axis=0)
-        return drive.torque(mbs, t) * a
+        value = drive.torque(mbs, t) * a
+        if log and t <= log[-1][0] + 1e-12:
+            log[-1] = (float(t), value)
+        else:
+            log.append((float(t), value))
+        return value
     mbs.AddLoad(eii.LoadTorqueVector(markerNumber=frame, loadVector=[0, 0, 0],
                                      loadVectorUserFunction=reaction))
     return loads

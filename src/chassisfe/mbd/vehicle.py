@@ -88,6 +88,7 @@ class VehicleMBD:
     ground: dict[str, GroundNode]
     drive: object = None                 # coordinate constraint on the chassis frame x
     steer_hold: object = None            # rack travel held (STEER NODE U1 = 0)
+    steer_hold_marker: int | None = None  # its chassis marker (the axes of its force)
     corners: tuple[str, ...] = ()
     user: dict = field(default_factory=dict)  # mutable state read by the user functions
     occupants: dict[str, OccupantBody] = field(default_factory=dict)   # driver, engine
@@ -391,3 +392,4 @@ def _add_steer_hold(vm: VehicleMBD) -> None:
     m1 = vm.mounts["RACK"].rigid_marker(c.node_b, x, c.frame)
     vm.steer_hold = vm.mbs.AddObject(eii.ObjectJointGeneric(
         markerNumbers=[m0, m1], constrainedAxes=[1, 0, 0, 0, 0, 0], activeConnector=False))
+    vm.steer_hold_marker = m0
