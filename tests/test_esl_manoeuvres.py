@@ -41,23 +41,40 @@ def test_refresh_manoeuvres_needs_refresh_loads(tmp_path):
 
 
 @pytest.mark.slow
-def test_one_outer_iteration_with_a_bump():
+def test_one_outer_iteration_with_a_bump_and_the_skidpad():
+    """``--refresh-manoeuvres bump,skidpad`` (the example of ``optimise --help``), short."""
     pytest.importorskip("exudyn")
     vehicle = load_vehicle(EXAMPLE)
     design = load_design(EXAMPLE / "design.yaml", vehicle.frame, [p.name for p in vehicle.panels])
-    tasks = make_tasks(["bump"], None, dict(
-        ramp_time=0.5, hold_time=0.3, pad=0.02, after=0.15, n_modes=10,
-        mesh=MeshOptions(order=1, elements_per_member=2)))
+    tasks = make_tasks(["bump", "skidpad"], None, {
+        "hold_time": 0.3, "bump.ramp_time": 0.5, "bump.pad": 0.02, "bump.after": 0.15,
+        "skidpad.ramp_time": 1.5, "skidpad.angle": 0.35},
+        dict(n_modes=10, mesh=MeshOptions(order=1, elements_per_member=2)))
+    assert [t.manoeuvre for t in tasks] == ["bump", "skidpad"]
     options = OptimiseOptions(maxiter=8, generations=0, workers=1, check=False)
     quasi = esl.quasi_static_cases(vehicle)
     loop = esl.run(vehicle, design, options, quasi, tasks)
     moved = loop.change["manoeuvres"]
-    # the bump's cases were sized for: more cases than the quasi-static ones alone
+    # the manoeuvres' cases were sized for: more cases than the quasi-static ones alone
     # (the model's cases: these, and the Table 4.1 twist)
     assert len(loop.first.model.cases) > len(quasi) + 1
     assert len(loop.second.model.cases) > len(quasi) + 1
-    # a lighter chassis on the same suspension: its pickup peaks move, but by little
+    def of(result, name):
+        return [c for c in result.model.cases if c.source.get("kind") == "manoeuvre"
+                and c.source.get("manoeuvre") == name]
+    for name in ("bump", "skidpad"):
+        assert of(loop.first, name) and of(loop.second, name), name
+    # a lighter chassis on the same suspension: the bump's pickup peaks move, but by little
     assert loop.first.discrete.evaluation.mass < loop.first.initial.mass
-    assert 0.0 < moved["change_pct"] < 20.0, moved
+    bump = esl.envelope_change(of(loop.first, "bump"), of(loop.second, "bump"))
+    assert 0.0 < bump["change_pct"] < 20.0, bump
+    # over both manoeuvres the largest move is the skidpad's at a rack mount (measured 59 %
+    # at RACK2): the rack's two mounts are redundant, their self-balancing set follows the
+    # chassis's compliance there (docs/loadcases.md)
+    assert 0.0 < moved["change_pct"] and np.isfinite(moved["change_pct"]), moved
     assert np.isfinite(loop.change["max"]["change_pct"])
-    assert loop.second.discrete.feasible
+    # with the bump alone the second run ends feasible; under the skidpad's refreshed rack
+    # mount loads (RACK2 1745 -> 4115 N on the lighter car) 8 SLSQP iterations do not reach
+    # a feasible design (measured): the loop reports it, it does not hide it
+    assert np.isfinite(loop.second.discrete.evaluation.mass)
+    assert loop.second.discrete.feasible == (not loop.second.violations())

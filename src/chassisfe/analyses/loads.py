@@ -11,9 +11,10 @@ point of a parameter sweep, is one independent :class:`Task` on Dask (``run_batc
 embedded ``dask.distributed.LocalCluster`` of processes, or an existing scheduler). A task
 runs the manoeuvre and distils it in the worker (the multibody objects do not pickle) and
 returns a :class:`TaskResult`: the distilled cases and checks, or the error, so one failing
-task loses nothing else. A manoeuvre plugs in through :data:`MANOEUVRES`
-(:func:`register_manoeuvre`: a name, an options factory taking field overrides, and the run
-function ``run(vehicle, options) -> ManoeuvreResult``).
+task loses nothing else. The manoeuvres are those of the registry (``analyses/registry.py``:
+a name, the options dataclass with its defaults, the run function ``run(vehicle, options) ->
+ManoeuvreResult`` and the steady instants); :func:`make_tasks` checks every option a task
+gets, and :func:`check_tasks` what needs the vehicle, before anything is built or started.
 """
 
 from __future__ import annotations
@@ -34,51 +35,20 @@ from ..fe.mesh import MeshOptions
 from ..fe.solvers import one_blas_thread
 from ..model.loadcases import STANDARD_STATES, LoadCase
 from ..model.vehicle import Vehicle
-from . import bump, chassis_loads, quasi_static, turn
+from . import chassis_loads, quasi_static
+from .cluster import check_scheduler, check_workers, connect, worker_restarts
 from .distill import Distilled, distill
+from .registry import MANOEUVRES, ManoeuvreSpec, lookup, register
 
 COMPONENTS = ("fx", "fy", "fz")
 
 
 # --- the manoeuvre registry and the tasks ----------------------------------------------------
 
-@dataclass(frozen=True)
-class ManoeuvreEntry:
-    """``options(**overrides)`` the manoeuvre's options dataclass (its defaults, then the
-    overrides); ``run(vehicle, options) -> ManoeuvreResult``; ``extra_times``: instants (s
-    after the settle ends, e.g. a steady phase) distilled besides the critical ones."""
-
-    name: str
-    options: Callable[..., object]
-    run: Callable
-    extra_times: Callable[[object], tuple[float, ...]] = lambda options: ()
-
-
-def _turn_options(**overrides):
-    """A short connector turn: 30 m radius at 11.2 m/s (thesis 6.2.1), a 2 s ramp, the rigid
-    kinematics (one yaw rate: the thesis's Eq. 6.7 pulls the front track apart over a turn,
-    21 mm in 20 deg on examples/pushrod_arb, whose springs then sit on their stops at up to
-    53 kN: loads of the kinematics, not of the car; docs/own-car.md)."""
-    base = dict(tyre="connector", ramp_time=2.0, hold_time=0.5, kinematics="rigid")
-    return turn.TurnOptions(**{**base, **overrides})
-
-
-MANOEUVRES: dict[str, ManoeuvreEntry] = {}
-
-
-def register_manoeuvre(name: str, options: Callable[..., object], run: Callable,
-                       extra_times=lambda options: ()) -> None:
-    """Make a manoeuvre available to ``chassisfe loads --manoeuvres`` (module docstring)."""
-    MANOEUVRES[name] = ManoeuvreEntry(name, options, run, extra_times)
-
-
-def _steady(options) -> tuple[float, ...]:
-    """The end of the steady speed hold (s after the settle), just before what follows."""
-    return (options.ramp_time + 0.9 * options.hold_time,)
-
-
-register_manoeuvre("bump", bump.BumpOptions, bump.run, _steady)
-register_manoeuvre("turn", _turn_options, turn.run, _steady)
+def register_manoeuvre(spec: ManoeuvreSpec) -> None:
+    """Make a manoeuvre available to ``chassisfe loads --manoeuvres`` and ``optimise
+    --refresh-manoeuvres`` (``analyses/registry.py``)."""
+    register(spec)
 
 
 @dataclass(frozen=True)
@@ -95,7 +65,8 @@ class Task:
 class TaskResult:
     """What a task sends back: the distilled cases (``distilled``) or ``error`` (one line) and
     its ``traceback``; the worker's wall time and CPU time (their ratio: the share of a core
-    the task got)."""
+    the task got); ``restarts``: how often a worker died running it (Dask then ran it again
+    on another; ``analyses/cluster.worker_restarts``), ``worker`` the one that finished it."""
 
     task: Task
     distilled: Distilled | None = None
@@ -103,10 +74,17 @@ class TaskResult:
     traceback: str = ""
     wall_s: float = 0.0
     cpu_s: float = 0.0
+    restarts: int = 0
+    worker: str = ""
 
     @property
     def ok(self) -> bool:
         return self.distilled is not None
+
+    @property
+    def completed(self) -> bool:
+        """Distilled from a run that reached its end (not diverged, not interrupted)."""
+        return self.ok and bool(self.distilled.summary.get("completed"))
 
 
 def parse_value(text: str):
@@ -122,27 +100,97 @@ def parse_value(text: str):
     return text.strip()
 
 
+def split_key(key: str, option: str = "--set") -> tuple[str | None, str]:
+    """(registry name or None, field) of a ``--set``/``--sweep`` key ``name.field`` or
+    ``field`` (``turn-braking.decel``; dashes in a field read as underscores)."""
+    name, dot, fld = key.strip().rpartition(".")
+    fld = fld.strip().replace("-", "_")
+    if not fld or (dot and not name.strip()):
+        raise InputError(f"{key!r}: use field=... or manoeuvre.field=...", field=option)
+    return (lookup(name, f"{option} {key}").name if dot else None), fld
+
+
+def _targets(key: str, option: str, chosen: list[str]) -> list[tuple[str, str]]:
+    """The (manoeuvre, field) pairs a key sets: its own manoeuvre's, or every chosen
+    manoeuvre's that has the field."""
+    name, fld = split_key(key, option)
+    if name is not None:
+        if name not in chosen:
+            raise InputError(f"{name} is not one of the manoeuvres run ({', '.join(chosen)})",
+                             field=f"{option} {key}")
+        return [(name, fld)]
+    have = [n for n in chosen if fld in MANOEUVRES[n].fields()]
+    if not have:
+        raise InputError(f"none of {', '.join(chosen)} has a field {fld!r}",
+                         field=f"{option} {key}")
+    return [(n, fld) for n in have]
+
+
+def _checked(spec: ManoeuvreSpec, fld: str, value, where: str):
+    """``value`` of ``spec``'s field ``fld``, its type and its own range checked, or the
+    one-line InputError at ``where`` (the option and key)."""
+    try:
+        value = spec.value(fld, value)
+        spec.make(**{fld: value})
+    except InputError as exc:
+        other = f"{exc.field}: " if exc.field and exc.field != fld else ""
+        raise InputError(f"{spec.name}: {other}{exc.detail}", field=where) from None
+    return value
+
+
 def make_tasks(manoeuvres, sweeps: dict[str, list] | None = None,
-               overrides: dict[str, object] | None = None) -> list[Task]:
-    """Every manoeuvre at every point of the sweeps (the product of their values). A field
-    ``name.field`` applies to manoeuvre ``name`` only (``bump.height``); a field a manoeuvre's
-    options do not have fails that task."""
-    sweeps = dict(sweeps or {})
-    overrides = dict(overrides or {})
+               overrides: dict[str, object] | None = None,
+               model: dict[str, object] | None = None) -> list[Task]:
+    """Every manoeuvre at every point of its sweeps (the product of their values), every
+    option checked against the manoeuvre's spec (``analyses/registry.py``) before anything
+    runs. A key ``name.field`` (``bump.height``) applies to that manoeuvre only and must be
+    one of ``manoeuvres``; a bare ``field`` to every manoeuvre that has it, and to at least
+    one. ``sweeps`` (``--sweep``) and ``overrides`` (``--set``) errors name their option and
+    key; ``model`` (the command's own options: ``mesh``, ``n_modes``) errors name the field,
+    which the command maps to its option."""
+    chosen = list(dict.fromkeys(lookup(n).name for n in manoeuvres))
+    per: dict[str, dict] = {n: {"set": {}, "sweep": {}} for n in chosen}
+    for key, value in (overrides or {}).items():
+        for name, fld in _targets(key, "--set", chosen):
+            per[name]["set"][fld] = _checked(MANOEUVRES[name], fld, value, f"--set {key}")
+    for key, values in (sweeps or {}).items():
+        values = list(values)
+        if not values:
+            raise InputError(f"{key!r}: no values", field=f"--sweep {key}")
+        for name, fld in _targets(key, "--sweep", chosen):
+            per[name]["sweep"][fld] = [_checked(MANOEUVRES[name], fld, v, f"--sweep {key}")
+                                       for v in values]
     tasks = []
-    for name in manoeuvres:
-        if name not in MANOEUVRES:
-            raise InputError(f"unknown manoeuvre {name!r} (one of {', '.join(MANOEUVRES)})",
-                             field="--manoeuvres")
-        keys = list(sweeps)
-        for values in itertools.product(*(sweeps[k] for k in keys)) if keys else [()]:
+    for name in chosen:
+        spec = MANOEUVRES[name]
+        for fld, value in (model or {}).items():
+            spec.value(fld, value)                    # InputError naming the field
+        keys = list(per[name]["sweep"])
+        for values in itertools.product(*(per[name]["sweep"][k] for k in keys)):
             point = dict(zip(keys, values))
-            mine = {k.split(".", 1)[-1]: v for k, v in {**overrides, **point}.items()
-                    if "." not in k or k.split(".", 1)[0] == name}
-            label = name + "".join(f" {k.split('.', 1)[-1]}={v}" for k, v in point.items()
-                                   if "." not in k or k.split(".", 1)[0] == name)
+            mine = {**(model or {}), **per[name]["set"], **point}
+            label = name + "".join(f" {k}={v}" for k, v in point.items())
+            try:
+                spec.make(**mine)
+            except InputError as exc:
+                if exc.field in (model or {}):
+                    raise
+                raise InputError(f"{label}: {exc}", field="--set/--sweep") from None
             tasks.append(Task(label, name, tuple(mine.items())))
     return tasks
+
+
+def check_tasks(vehicle: Vehicle, tasks) -> None:
+    """What the tasks need of the vehicle, checked before anything is built (the steering
+    input of a radius, the tyre set, the bumped corners): a one-line InputError naming the
+    task otherwise."""
+    for task in tasks:
+        spec = lookup(task.manoeuvre)
+        try:
+            spec.prepare(vehicle, spec.make(**dict(task.overrides)))
+        except InputError as exc:
+            where = f"{task.label}: {exc.field}" if exc.field else task.label
+            raise InputError(exc.detail, file=exc.file, line=exc.line, field=where) from None
 
 
 def model_overrides(mesh: MeshOptions | None, n_modes: int | None) -> dict:
@@ -154,23 +202,33 @@ def model_overrides(mesh: MeshOptions | None, n_modes: int | None) -> dict:
     return out
 
 
+def _worker() -> str:
+    """The Dask worker running this (its address), or "" outside one."""
+    try:
+        from distributed import get_worker
+        return str(get_worker().address)
+    except Exception:
+        return ""
+
+
 @one_blas_thread          # two workers on two cores: two BLAS threads each would oversubscribe
 def run_task(vehicle: Vehicle, task: Task) -> TaskResult:
     """Run and distil one task (in a worker, one BLAS thread); any error is caught and
     returned."""
     t0, c0 = time.perf_counter(), time.process_time()
     try:
-        entry = MANOEUVRES[task.manoeuvre]
-        options = entry.options(**dict(task.overrides))
-        result = entry.run(vehicle, options)
-        gravity = result.record.manoeuvre.gravity_time
-        extra = tuple(gravity + t for t in entry.extra_times(options))
-        return TaskResult(task, distill(result, task.label, extra_times=(gravity,) + extra),
-                          wall_s=time.perf_counter() - t0, cpu_s=time.process_time() - c0)
+        spec = lookup(task.manoeuvre)
+        result = spec.run(vehicle, spec.make(**dict(task.overrides)))
+        m = result.record.manoeuvre
+        extra = (m.gravity_time,) + tuple(spec.steady(m))
+        return TaskResult(task, distill(result, task.label, extra_times=extra),
+                          wall_s=time.perf_counter() - t0, cpu_s=time.process_time() - c0,
+                          worker=_worker())
     except Exception as exc:                          # reported, the batch goes on
         line = f"{type(exc).__name__}: {exc}".splitlines()[0]
         return TaskResult(task, None, line, traceback.format_exc(),
-                          time.perf_counter() - t0, time.process_time() - c0)
+                          time.perf_counter() - t0, time.process_time() - c0,
+                          worker=_worker())
 
 
 def run_batch(vehicle: Vehicle, tasks: list[Task], n_workers: int = 2,
@@ -178,20 +236,28 @@ def run_batch(vehicle: Vehicle, tasks: list[Task], n_workers: int = 2,
               progress: Callable[[TaskResult, int, int], None] | None = None
               ) -> list[TaskResult]:
     """Every task on Dask: an embedded ``LocalCluster`` of ``n_workers`` processes with one
-    thread each (the solver is single-threaded), or the scheduler at ``scheduler``;
-    ``progress(result, done, total)`` after each finished task. Results in task order."""
+    thread each (the solver is single-threaded), or the scheduler at ``scheduler``
+    (``analyses/cluster.connect``: a one-line InputError when none answers);
+    ``progress(result, done, total)`` after each finished task. Results in task order, each
+    with the number of times a worker died under it (``restarts``)."""
     from dask.distributed import Client, LocalCluster, as_completed
 
+    # distributed logs every connection at INFO through its own logger: keep to warnings
+    # (as analyses/pareto.dask_client)
+    if logging.getLogger("distributed").getEffectiveLevel() < logging.WARNING:
+        logging.getLogger("distributed").setLevel(logging.WARNING)
     if scheduler is None:
-        cluster = LocalCluster(n_workers=int(n_workers), threads_per_worker=1,
+        cluster = LocalCluster(n_workers=int(check_workers(n_workers)), threads_per_worker=1,
                                processes=True, dashboard_address=None,
                                silence_logs=logging.WARNING)
         client = Client(cluster)
     else:
-        cluster, client = None, Client(scheduler)
+        cluster, client = None, connect(scheduler)
     try:
-        shared = client.scatter(vehicle, broadcast=True)
-        futures = {client.submit(run_task, shared, t, pure=False, key=f"task-{k}"): k
+        # the vehicle (0.1 MB pickled for the example) goes with every task rather than
+        # scattered once: scattered data dies with the worker holding it and every task after
+        # fails, while a task that carries its inputs is simply run again on another worker
+        futures = {client.submit(run_task, vehicle, t, pure=False, key=f"task-{k}"): k
                    for k, t in enumerate(tasks)}
         out: list[TaskResult | None] = [None] * len(tasks)
         done = 0
@@ -200,7 +266,9 @@ def run_batch(vehicle: Vehicle, tasks: list[Task], n_workers: int = 2,
             try:
                 res = fut.result()
             except Exception as exc:                  # the worker itself died
-                res = TaskResult(tasks[k], None, f"{type(exc).__name__}: {exc}")
+                res = TaskResult(tasks[k], None,
+                                 f"{type(exc).__name__}: {exc}".splitlines()[0])
+            res.restarts = worker_restarts(client, [fut.key]).get(str(fut.key), 0)
             out[k] = res
             done += 1
             if progress is not None:
@@ -228,6 +296,12 @@ class LoadsResult:
     @property
     def distilled(self) -> list[Distilled]:
         return [t.distilled for t in self.tasks if t.ok]
+
+    @property
+    def failed(self) -> list[TaskResult]:
+        """The tasks that failed or whose manoeuvre did not reach its end (diverged): their
+        cases are missing or partial, and the command exits with code 3."""
+        return [t for t in self.tasks if not t.completed]
 
     def _where(self, case: LoadCase) -> tuple[str, object]:
         s = case.source
@@ -272,7 +346,12 @@ def run(vehicle: Vehicle, states=STANDARD_STATES, mesh: MeshOptions = MeshOption
         tasks: list[Task] = (), n_workers: int = 2, scheduler: str | None = None,
         progress=None) -> LoadsResult:
     """Quasi-static load cases of ``states``, the distilled cases of the manoeuvre ``tasks``
-    (on Dask, :func:`run_batch`), and the chassis's response to each (on ``mesh``)."""
+    (on Dask, :func:`run_batch`), and the chassis's response to each (on ``mesh``). The tasks'
+    vehicle-dependent options and the scheduler's address are checked first."""
+    if tasks:
+        check_tasks(vehicle, tasks)
+        if scheduler is not None:
+            check_scheduler(scheduler)
     qs = quasi_static.run(vehicle, states, mesh)
     cases = [c.load_case for c in qs.cases]
     t0 = time.perf_counter()
@@ -290,5 +369,5 @@ def run(vehicle: Vehicle, states=STANDARD_STATES, mesh: MeshOptions = MeshOption
     return LoadsResult(vehicle.name, vehicle.variant, cases, qs, response, done, wall, held)
 
 
-__all__ = ["MANOEUVRES", "LoadsResult", "Task", "TaskResult", "make_tasks",
-           "register_manoeuvre", "run", "run_batch", "run_task"]
+__all__ = ["MANOEUVRES", "LoadsResult", "Task", "TaskResult", "check_tasks", "make_tasks",
+           "register_manoeuvre", "run", "run_batch", "run_task", "split_key"]

@@ -294,6 +294,22 @@ class OptimisationResult:
     checks: dict
     timings: dict
 
+    @property
+    def feasible(self) -> bool:
+        """The discrete design meets every target (the exact minimum reserve factor)."""
+        return bool(self.discrete.feasible)
+
+    def violations(self, tol: float = 1e-6) -> list[tuple[str, float]]:
+        """The discrete design's violated constraints: (name, normalised value < 0), the
+        worst first (the exact minimum reserve factor for the strength, as ``feasible``)."""
+        ev = self.discrete.evaluation
+        g, _ = self.problem.constraints(ev, gradients=False)
+        names = self.problem.constraint_names()
+        k = names.index("strength (KS)")
+        g[k] = 1 - self.targets.safety_factor * ev.max_utilisation
+        bad = [(n, float(v)) for n, v in zip(names, g) if v < -tol]
+        return sorted(bad, key=lambda item: item[1])
+
     def optimised_vehicle(self) -> Vehicle:
         return resized_vehicle(self.vehicle, self.design, self.discrete.sizes,
                                layups=self.discrete.layups)

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..fe.solvers import one_blas_thread
+from .cluster import check_workers, connect
 from .sizing import SizingModel
 from .sizing_tubes import x_of
 
@@ -48,7 +49,7 @@ def dask_client(scheduler: str | None = None, workers: int = 2):
     # distributed logs every connection at INFO through its own logger: keep to warnings
     logging.getLogger("distributed").setLevel(logging.WARNING)
     if scheduler:
-        client = Client(scheduler)
+        client = connect(scheduler)          # a one-line InputError when none answers
         try:
             yield client
         finally:
@@ -57,7 +58,8 @@ def dask_client(scheduler: str | None = None, workers: int = 2):
     # the workers' statistical profiler samples every thread each 10 ms: off, the tasks are
     # long and pure computation
     dask.config.set({"distributed.worker.profile.enabled": False})
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+    cluster = LocalCluster(n_workers=check_workers(workers), threads_per_worker=1,
+                           processes=True,
                            dashboard_address=None, silence_logs=logging.ERROR)
     client = Client(cluster)
     try:

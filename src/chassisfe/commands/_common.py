@@ -16,6 +16,14 @@ from ..io.vehicle_folder import load_vehicle
 
 console = Console(stderr=True)
 
+# Exit codes (README, "Exit codes"): what a script can rely on.
+EXIT_OK = 0
+EXIT_BUG = 1                #: an exception in a solver's Python function: a bug or bad input
+EXIT_INPUT = 2              #: bad input or options: one line, nothing written
+EXIT_TASKS_FAILED = 3       #: written, but a manoeuvre diverged or a Dask task failed
+EXIT_INFEASIBLE = 4         #: optimise: the design is infeasible (no ``optimised`` variant)
+EXIT_INTERRUPTED = 130      #: Ctrl-C
+
 
 def print_error(message: str) -> None:
     """``error: <message>`` on stderr, the message printed literally (no Rich markup)."""
@@ -54,8 +62,9 @@ def option_errors(renames: dict[str, str] | None = None):
     try:
         yield
     except InputError as exc:
-        if exc.file is not None or not exc.field:
-            raise
+        if exc.file is not None or not exc.field or (exc.field.startswith("-")
+                                                      and exc.field not in (renames or {})):
+            raise                                    # no field, or already an option's name
         renames = {**OPTION_NAMES, **(renames or {})}
         option = renames.get(exc.field, "--" + exc.field.replace("_", "-"))
         raise InputError(exc.detail, field=option) from None
@@ -156,5 +165,5 @@ def exit_code(result) -> int:
     """0 for a completed manoeuvre, 130 when Ctrl-C stopped it (the partial histories are
     written, marked ``completed: false``), 3 when it diverged."""
     if result.completed:
-        return 0
-    return 130 if result.record.stop == "interrupted" else 3
+        return EXIT_OK
+    return EXIT_INTERRUPTED if result.record.stop == "interrupted" else EXIT_TASKS_FAILED

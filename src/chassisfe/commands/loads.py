@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import typer
 
 from ..analyses import loads as loads_analysis
-from ..analyses.loads import MANOEUVRES, make_tasks, model_overrides, parse_value
+from ..analyses.cluster import check_scheduler, check_workers
+from ..analyses.loads import MANOEUVRES, check_tasks, make_tasks, model_overrides, parse_value
+from ..analyses.manoeuvre import MAX_MODES
 from ..errors import InputError
 from ..fe.mesh import MeshOptions
 from ..io.outdir import check_target, staged_output
@@ -15,7 +18,12 @@ from ..io.vehicle_folder import load_vehicle
 from ..model.loadcases import G, STANDARD_STATES, AccelerationState
 from ..report.interactive import build_report
 from ..report.loads import write_loads
-from ._common import command_line, console, step, user_errors
+from ._common import (EXIT_TASKS_FAILED, bounded, command_line, console, option_errors, step,
+                      user_errors)
+
+#: the multibody chassis's options (``MeshOptions`` and ``ModelOptions`` fields)
+MBD_OPTION_NAMES = {"order": "--mbd-order", "elements_per_member": "--mbd-elements",
+                    "n_modes": "--modes"}
 
 
 def parse_state(text: str) -> AccelerationState:
@@ -29,23 +37,46 @@ def parse_state(text: str) -> AccelerationState:
                          field="--state") from None
     if not name.strip():
         raise InputError(f"{text!r}: the state needs a name before the colon", field="--state")
+    if not all(math.isfinite(v) for v in (ax, ay, nz)):
+        raise InputError(f"{text!r}: ax, ay and nz must be finite numbers", field="--state")
     return AccelerationState(name.strip(), ax * G, ay * G, nz)
 
 
+def parse_states(texts) -> tuple[AccelerationState, ...]:
+    """Every ``--state``, each name once (loadcases.yaml names each case once)."""
+    states = tuple(parse_state(s) for s in texts)
+    seen: set[str] = set()
+    for s in states:
+        if s.name in seen:
+            raise InputError(f"the name {s.name!r} is given twice (each state names its "
+                             "load case)", field="--state")
+        seen.add(s.name)
+    return states
+
+
+def _once(pairs, option: str) -> dict:
+    out: dict = {}
+    for key, value in pairs:
+        if key in out:
+            raise InputError(f"{key!r} is given twice", field=option)
+        out[key] = value
+    return out
+
+
 def parse_sweep(text: str) -> tuple[str, list]:
-    """``field=v1,v2,...`` (the options dataclass's field, SI: ``speed=8,11,14``,
-    ``height=0.02,0.03``)."""
+    """``field=v1,v2,...`` or ``manoeuvre.field=...`` (the options dataclass's field, SI:
+    ``speed=8,11,14``, ``bump.height=0.02,0.03``; analyses/registry.py)."""
     key, sep, values = text.partition("=")
     if not sep or not key.strip() or not values.strip():
         raise InputError(f"{text!r}: use field=v1,v2,...", field="--sweep")
-    return key.strip().replace("-", "_"), [parse_value(v) for v in values.split(",")]
+    return key.strip(), [parse_value(v) for v in values.split(",")]
 
 
 def parse_set(text: str) -> tuple[str, object]:
     key, sep, value = text.partition("=")
-    if not sep or not key.strip():
+    if not sep or not key.strip() or not value.strip():
         raise InputError(f"{text!r}: use field=value", field="--set")
-    return key.strip().replace("-", "_"), parse_value(value)
+    return key.strip(), parse_value(value)
 
 
 def register(app: typer.Typer) -> None:
@@ -62,13 +93,17 @@ def register(app: typer.Typer) -> None:
         manoeuvres: str = typer.Option("", "--manoeuvres", help="comma-separated manoeuvres "
                                        "to run and distil (" + ", ".join(MANOEUVRES) + ")"),
         sweep: list[str] = typer.Option(None, "--sweep", help="field=v1,v2,...: one task per "
-                                        "value (SI, an options field, e.g. speed=8,11,14); "
-                                        "repeat for a product"),
+                                        "value (SI, an options field, e.g. speed=8,11,14, or "
+                                        "one manoeuvre's: bump.height=0.02,0.03); repeat for "
+                                        "a product"),
         set_: list[str] = typer.Option(None, "--set", help="field=value for every manoeuvre "
-                                       "(SI, e.g. ramp_time=0.5)"),
-        workers: int = typer.Option(2, help="Dask worker processes of the embedded cluster"),
-        scheduler: str = typer.Option(None, help="address of an existing Dask scheduler "
-                                      "(instead of the embedded LocalCluster)"),
+                                       "that has the field, or manoeuvre.field=value (SI, "
+                                       "e.g. ramp_time=0.5, skidpad.angle=0.5)"),
+        workers: int = typer.Option(2, help="Dask worker processes of the embedded cluster "
+                                    "(1 to 4 per core)"),
+        scheduler: str = typer.Option(None, help="address of an existing Dask scheduler, "
+                                      "tcp://host:port (instead of the embedded "
+                                      "LocalCluster)"),
         mbd_order: int = typer.Option(1, help="multibody chassis beam order"),
         # 4, not 2: at 2 the multibody car's first torsion mode on its suspension is 30 % above
         # its FE twin's (42.4 against 32.6 Hz); at 4 within 0.1 % (tests/test_layouts.py)
@@ -81,16 +116,29 @@ def register(app: typer.Typer) -> None:
         loadcases.yaml (the input of the strength and optimisation studies)."""
         with user_errors():
             check_target(out)
-            states = tuple(parse_state(s) for s in state) if state else STANDARD_STATES
-            mesh = MeshOptions(order=order, elements_per_member=elements)
+            states = parse_states(state) if state else STANDARD_STATES
+            with option_errors():
+                mesh = MeshOptions(order=order, elements_per_member=elements)
+            # every manoeuvre option, --workers and --scheduler before anything is read or
+            # built (analyses/registry.py, analyses/cluster.py)
+            with option_errors(MBD_OPTION_NAMES):
+                mbd_mesh = MeshOptions(order=mbd_order, elements_per_member=mbd_elements)
+            bounded(modes, "--modes", 1, MAX_MODES)
+            check_workers(workers)
+            if scheduler is not None:
+                check_scheduler(scheduler)
+            names = [m.strip() for m in manoeuvres.split(",") if m.strip()]
+            sweeps = _once((parse_sweep(x) for x in sweep or []), "--sweep")
+            fixed = _once((parse_set(x) for x in set_ or []), "--set")
+            if (sweeps or fixed) and not names:
+                raise InputError("sets a manoeuvre's options: give --manoeuvres too",
+                                 field="--sweep" if sweeps else "--set")
+            with option_errors(MBD_OPTION_NAMES):
+                tasks = make_tasks(names, sweeps, fixed,
+                                   model_overrides(mbd_mesh, modes)) if names else []
             with step("reading the vehicle"):
                 vehicle = load_vehicle(example).with_variant(variant)
-            names = [m.strip() for m in manoeuvres.split(",") if m.strip()]
-            sweeps = dict(parse_sweep(x) for x in sweep or [])
-            fixed = dict(parse_set(x) for x in set_ or [])
-            fixed.update(model_overrides(MeshOptions(order=mbd_order,
-                                                     elements_per_member=mbd_elements), modes))
-            tasks = make_tasks(names, sweeps, fixed) if names else []
+            check_tasks(vehicle, tasks)           # steering input, tyres, corners: no build
 
             def progress(res, done, total):
                 if res.ok:
@@ -119,7 +167,13 @@ def register(app: typer.Typer) -> None:
             console.print(f"  {row['case']:36s} strain energy {row['strain_energy_j']:8.4f} J, "
                           f"largest pickup load {row['largest_load_n']:7.0f} N",
                           highlight=False, markup=False)
-        failed = [t for t in result.tasks if not t.ok]
+        failed = result.failed
         for t in failed:
-            console.print(f"  failed: {t.task.label}: {t.error}", highlight=False, markup=False)
+            why = t.error if not t.ok else f"did not complete ({t.distilled.summary['stop']})"
+            console.print(f"  failed: {t.task.label}: {why}", highlight=False, markup=False)
         console.print(f"  results in {out}", highlight=False, markup=False)
+        if failed:
+            console.print(f"  {len(failed)} of {len(result.tasks)} manoeuvre tasks failed or "
+                          f"did not complete (summary.json: failed_tasks); exit code "
+                          f"{EXIT_TASKS_FAILED}", highlight=False, markup=False)
+            raise typer.Exit(code=EXIT_TASKS_FAILED)

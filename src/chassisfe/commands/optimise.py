@@ -8,7 +8,8 @@ from pathlib import Path
 import typer
 
 from ..analyses import chassis_loads, esl, optimise, quasi_static
-from ..analyses.loads import make_tasks, model_overrides
+from ..analyses.cluster import check_scheduler, check_workers
+from ..analyses.loads import check_tasks, make_tasks, model_overrides
 from ..errors import InputError
 from ..fe.mesh import MeshOptions
 from ..io.design_file import load_design
@@ -16,7 +17,8 @@ from ..io.loadcases_file import load_loadcases
 from ..io.outdir import check_target, staged_output
 from ..io.vehicle_folder import load_vehicle
 from ..report.optimise import write_optimise, write_refresh
-from ._common import command_line, console, option_errors, step, user_errors
+from ._common import (EXIT_INFEASIBLE, command_line, console, option_errors, step,
+                      user_errors)
 
 
 def register(app: typer.Typer) -> None:
@@ -34,7 +36,8 @@ def register(app: typer.Typer) -> None:
         pop_size: int = typer.Option(40, "--pop-size", help="NSGA-II population"),
         scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler ADDRESS "
                                       "(default: an embedded LocalCluster)"),
-        workers: int = typer.Option(2, "--workers", help="LocalCluster workers"),
+        workers: int = typer.Option(2, "--workers", help="LocalCluster workers (1 to 4 "
+                                    "per core)"),
         maxiter: int = typer.Option(200, "--maxiter", help="SLSQP iterations"),
         check: bool = typer.Option(True, "--check/--no-check", help="rerun twist, modal "
                                    "and strength on both cars at their default mesh"),
@@ -48,6 +51,9 @@ def register(app: typer.Typer) -> None:
                                                "critical instants (e.g. bump,skidpad), run "
                                                "on Dask on both cars (2-node beams x 4 per "
                                                "member, 20 modes, as chassisfe loads)"),
+        accept_infeasible: bool = typer.Option(False, "--accept-infeasible", help="write "
+                                               "the optimised variant even if the design "
+                                               "misses a target (else none, exit code 4)"),
     ):
         """Tube gauges and panel layups of least mass: continuous SLSQP with analytic
         sensitivities, a discrete repair to the catalogue, whole plies and the layup rules,
@@ -61,11 +67,15 @@ def register(app: typer.Typer) -> None:
                                                    scheduler=scheduler, workers=workers,
                                                    check=check,
                                                    discrete_seconds=discrete_seconds)
+            check_workers(workers)
+            if scheduler is not None:
+                check_scheduler(scheduler)
             names = [m.strip() for m in refresh_manoeuvres.split(",") if m.strip()]
             if names and not refresh_loads:
                 raise InputError("give --refresh-loads with it", field="--refresh-manoeuvres")
-            tasks = make_tasks(names, None, model_overrides(
-                MeshOptions(order=1, elements_per_member=4), 20)) if names else []
+            with option_errors({"--manoeuvres": "--refresh-manoeuvres"}):
+                tasks = make_tasks(names, None, None, model_overrides(
+                    MeshOptions(order=1, elements_per_member=4), 20)) if names else []
             if refresh_loads and loads is not None:
                 raise InputError("--refresh-loads recomputes the quasi-static cases: give no "
                                  "--loads (refresh a manoeuvre file with chassisfe loads on "
@@ -81,6 +91,7 @@ def register(app: typer.Typer) -> None:
                     for note in chassis_loads.unbalance_notes(chassis_loads.run(vehicle, cases)):
                         console.print(f"  warning: {loads}: {note}", highlight=False,
                                       markup=False)
+                check_tasks(vehicle, tasks)
             with step(f"optimising {len(spec.groups)} gauges and {len(spec.panel_groups)} "
                       f"layups under {len(cases) + 1} load cases"):
                 if refresh_loads:
@@ -88,8 +99,9 @@ def register(app: typer.Typer) -> None:
                     result = loop.second
                 else:
                     result = optimise.run(vehicle, spec, cases, options)
+            variant_written = result.feasible or accept_infeasible
             with step(f"writing {out}"), staged_output(out) as stage:
-                summary = write_optimise(stage, result, command_line())
+                summary = write_optimise(stage, result, command_line(), variant_written)
                 if refresh_loads:
                     summary = write_refresh(stage, loop, summary)
         if refresh_loads:
@@ -109,5 +121,15 @@ def register(app: typer.Typer) -> None:
                           f"{s['twist_nm_per_deg']:.0f} N m/deg, torsion "
                           f"{s['torsion_frequency_hz']:.2f} Hz, min RF "
                           f"{s['min_reserve_factor']:.3f}", highlight=False, markup=False)
-        console.print(f"  results in {out}; the variant: chassisfe twist {out}/vehicle "
-                      "--variant optimised", highlight=False, markup=False)
+        if not result.feasible:
+            worst = "; ".join(f"{n} {v:+.3g}" for n, v in result.violations()[:3])
+            console.print(f"  [bold red]infeasible[/]: the discrete design misses its targets "
+                          f"(normalised constraints below 0: {worst})", highlight=False)
+        if variant_written:
+            console.print(f"  results in {out}; the variant: chassisfe twist {out}/vehicle "
+                          "--variant optimised", highlight=False, markup=False)
+        else:
+            console.print(f"  results in {out}; no optimised variant written "
+                          f"(--accept-infeasible writes it); exit code {EXIT_INFEASIBLE}",
+                          highlight=False, markup=False)
+            raise typer.Exit(code=EXIT_INFEASIBLE)

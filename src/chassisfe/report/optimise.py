@@ -99,7 +99,9 @@ def _layup_table(stage: Path, result) -> None:
                                      + markdown(head, rows) + "\n")
 
 
-def write_optimise(stage: Path, result, command: str = "") -> dict:
+def write_optimise(stage: Path, result, command: str = "", variant: bool = True) -> dict:
+    """Every file of the module docstring; the ``optimised`` variant of ``stage/vehicle``
+    only with ``variant`` (the command leaves it out of an infeasible design unless asked)."""
     stage = Path(stage)
     design, model = result.design, result.model
     x0, xc, xd = model.x0, result.continuous.x, result.discrete.x
@@ -138,7 +140,8 @@ def write_optimise(stage: Path, result, command: str = "") -> dict:
         write_csv(stage / "pareto.csv", ["mass_kg", "twist_nm_per_deg", "min_reserve_factor",
                                          "torsion_frequency_hz", "gauges"], prow)
         _pareto(result, stage / "pareto.png")
-    write_vehicle_variant(stage / "vehicle", result)
+    if variant:
+        write_vehicle_variant(stage / "vehicle", result)
     t = result.targets
     summary = {
         "vehicle": result.vehicle.name, "variant": result.vehicle.variant, "command": command,
@@ -169,7 +172,10 @@ def write_optimise(stage: Path, result, command: str = "") -> dict:
             "points": len(front.mass), "generations": front.generations,
             "evaluations": front.evaluations, "seconds": front.seconds},
         "timings": result.timings,
-        "optimised_variant": {"folder": "vehicle", "name": "optimised"},
+        "optimised_variant": ({"folder": "vehicle", "name": "optimised"} if variant
+                              else None),
+        "feasible": bool(result.discrete.feasible),
+        "violations": {n: v for n, v in result.violations()},
     }
     write_json(stage / "summary.json", summary)
     return summary

@@ -1,0 +1,130 @@
+"""The Dask options every batch shares (``chassisfe loads``, ``chassisfe optimise``), checked
+before anything starts: the number of local workers, the scheduler's address and that a
+scheduler answers there; the client on it with a bounded wait; what the scheduler knows of
+workers lost under a task.
+
+``--workers`` lies in 1..(cores x :data:`WORKERS_PER_CORE`): each worker is a process with
+one solver thread, so more than a few per core only queue for the cores and hold a model's
+memory each. ``--scheduler`` is ``tcp://host:port`` (``host:port`` is read as tcp; ``tls://``
+is accepted); a port where nothing answers, or something that is not a Dask scheduler, is a
+one-line error within :data:`CONNECT_TIMEOUT` + :data:`CLIENT_TIMEOUT` seconds (a TCP probe,
+then Dask's own handshake), before any model is built.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+from urllib.parse import urlsplit
+
+from ..errors import InputError
+
+WORKERS_PER_CORE = 4
+CONNECT_TIMEOUT = 3.0        # s: the TCP probe of a scheduler address
+CLIENT_TIMEOUT = 5.0         # s: the Dask client's handshake with it
+SCHEMES = ("tcp", "tls")
+
+
+def max_workers() -> int:
+    """The largest ``--workers``: the machine's cores times :data:`WORKERS_PER_CORE`."""
+    return (os.cpu_count() or 1) * WORKERS_PER_CORE
+
+
+def check_workers(n, option: str = "--workers") -> int:
+    """``n`` local workers in 1..:func:`max_workers`, else a one-line InputError."""
+    top = max_workers()
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= top:
+        raise InputError(f"must be a whole number in 1..{top} ({os.cpu_count() or 1} cores x "
+                         f"{WORKERS_PER_CORE}), got {n!r}", field=option)
+    return n
+
+
+def parse_scheduler(address: str, option: str = "--scheduler") -> tuple[str, str, int]:
+    """(the address as Dask takes it, host, port) of ``tcp://host:port`` or ``host:port``;
+    a one-line InputError otherwise."""
+    text = (address or "").strip()
+    usage = "use tcp://host:port (e.g. tcp://10.0.0.5:8786)"
+    if not text:
+        raise InputError(f"empty address: {usage}", field=option)
+    parts = urlsplit(text if "://" in text else "tcp://" + text)
+    if parts.scheme not in SCHEMES:
+        raise InputError(f"{address!r}: the scheme must be {' or '.join(SCHEMES)}; {usage}",
+                         field=option)
+    try:
+        port = parts.port
+    except ValueError:
+        port = None
+    host = parts.hostname
+    if not host or port is None or not 0 < port < 65536 or parts.path not in ("", "/") \
+            or parts.query or parts.fragment:
+        raise InputError(f"{address!r}: {usage}", field=option)
+    shown = f"[{host}]" if ":" in host else host
+    return f"{parts.scheme}://{shown}:{port}", host, port
+
+
+def probe(address: str, option: str = "--scheduler", timeout: float = CONNECT_TIMEOUT) -> str:
+    """The parsed address (:func:`parse_scheduler`) once something accepts a TCP connection at
+    it within ``timeout`` s; a one-line InputError naming the option otherwise."""
+    url, host, port = parse_scheduler(address, option)
+    try:
+        with socket.create_connection((host, port), timeout=timeout):
+            pass
+    except socket.gaierror:
+        raise InputError(f"{url}: unknown host {host!r}", field=option) from None
+    except (TimeoutError, socket.timeout):
+        raise InputError(f"{url}: no answer within {timeout:g} s (is the scheduler "
+                         "running?)", field=option) from None
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise InputError(f"{url}: no Dask scheduler answers ({reason})",
+                         field=option) from None
+    return url
+
+
+def connect(address: str, option: str = "--scheduler", timeout: float = CLIENT_TIMEOUT):
+    """A ``dask.distributed.Client`` on the scheduler at ``address`` (:func:`probe` first),
+    its handshake bounded by ``timeout`` s; a one-line InputError if it does not complete."""
+    import logging
+
+    from dask.distributed import Client
+
+    url = probe(address, option)
+    quiet = logging.getLogger("distributed")
+    level = quiet.level
+    quiet.setLevel(logging.CRITICAL)         # a failed handshake is reported below, once
+    try:
+        return Client(url, timeout=timeout)
+    except Exception as exc:                 # refused, timed out, garbage: not a scheduler
+        raise InputError(f"{url}: not a Dask scheduler, or it did not answer within "
+                         f"{timeout:g} s ({type(exc).__name__})", field=option) from None
+    finally:
+        quiet.setLevel(level)
+
+
+def check_scheduler(address: str, option: str = "--scheduler") -> str:
+    """The parsed address once a Dask scheduler answers there (:func:`connect`, then the
+    client closed): the check a command makes before anything starts."""
+    client = connect(address, option)
+    url = str(client.scheduler.address)
+    client.close()
+    return url
+
+
+def _suspicious(dask_scheduler, keys):
+    """On the scheduler: per task key, how often a worker died while it ran it."""
+    return {k: dask_scheduler.tasks[k].suspicious for k in keys if k in dask_scheduler.tasks}
+
+
+def worker_restarts(client, keys) -> dict[str, int]:
+    """Per task key, the number of times a worker died running it (the scheduler then ran it
+    again elsewhere; Dask gives up after ``distributed.scheduler.allowed-failures``); empty
+    if the scheduler cannot tell (one that does not have this package)."""
+    try:
+        return {str(k): int(v) for k, v in
+                client.run_on_scheduler(_suspicious, keys=list(keys)).items()}
+    except Exception:                 # a remote scheduler without chassisfe: not known
+        return {}
+
+
+__all__ = ["WORKERS_PER_CORE", "check_scheduler", "check_workers", "connect", "max_workers",
+           "parse_scheduler", "probe", "worker_restarts"]
