@@ -7,14 +7,33 @@ Units inside are SI (m, kg, s, N, Pa, rad); axes are SAE J670 as in the thesis
 __version__ = "0.1.0"
 
 # The public API (README, "From Python"): read a vehicle folder, then run a study on it.
-from .analyses.bump import BumpOptions  # noqa: E402
-from .analyses.bump import run as bump  # noqa: E402
-from .analyses.modal import run_free_free as modal  # noqa: E402
-from .analyses.turn import TurnOptions  # noqa: E402
-from .analyses.turn import run as turn  # noqa: E402
-from .analyses.twist import run as twist  # noqa: E402
-from .fe.mesh import MeshOptions  # noqa: E402
-from .io.vehicle_folder import load_vehicle  # noqa: E402
+# Resolved on first use (PEP 562), so that ``import chassisfe`` (and the CLI, which needs only
+# the command it runs) does not import the multibody engine, xarray and matplotlib.
+_API = {
+    "BumpOptions": ("analyses.bump", "BumpOptions"),
+    "bump": ("analyses.bump", "run"),
+    "modal": ("analyses.modal", "run_free_free"),
+    "TurnOptions": ("analyses.turn", "TurnOptions"),
+    "turn": ("analyses.turn", "run"),
+    "twist": ("analyses.twist", "run"),
+    "MeshOptions": ("fe.mesh", "MeshOptions"),
+    "load_vehicle": ("io.vehicle_folder", "load_vehicle"),
+}
 
 __all__ = ["__version__", "load_vehicle", "modal", "twist", "bump", "turn", "BumpOptions",
            "TurnOptions", "MeshOptions"]
+
+
+def __getattr__(name: str):
+    if name not in _API:
+        raise AttributeError(f"module 'chassisfe' has no attribute {name!r}")
+    import importlib
+
+    module, attribute = _API[name]
+    value = getattr(importlib.import_module(f".{module}", __name__), attribute)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_API))
