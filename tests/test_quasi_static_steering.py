@@ -163,3 +163,12 @@ def test_the_tyre_acts_at_its_contact_patch_not_on_the_kingpin(vehicle):
                              - _rack_rates(c, c.ground_point(r))[0])
     assert abs(work) > 100
     assert real.rack_force - kingpin.rack_force == pytest.approx(work, rel=0.15)
+
+
+def test_cli_steering_option_is_checked_before_any_work(tmp_path):
+    from cli_runner import run_cli
+
+    result = run_cli(["loads", str(EXAMPLE), "--steering", "loose", "--out",
+                      str(tmp_path / "out")], code=2)
+    assert "--steering" in result.output and "held or free" in result.output
+    assert not (tmp_path / "out").exists()

@@ -344,15 +344,16 @@ class LoadsResult:
 
 def run(vehicle: Vehicle, states=STANDARD_STATES, mesh: MeshOptions = MeshOptions(),
         tasks: list[Task] = (), n_workers: int = 2, scheduler: str | None = None,
-        progress=None) -> LoadsResult:
-    """Quasi-static load cases of ``states``, the distilled cases of the manoeuvre ``tasks``
-    (on Dask, :func:`run_batch`), and the chassis's response to each (on ``mesh``). The tasks'
+        progress=None, steering: str = "held") -> LoadsResult:
+    """Quasi-static load cases of ``states`` (the steering ``held`` or ``free``,
+    analyses/quasi_static.py), the distilled cases of the manoeuvre ``tasks`` (on Dask,
+    :func:`run_batch`), and the chassis's response to each (on ``mesh``). The tasks'
     vehicle-dependent options and the scheduler's address are checked first."""
     if tasks:
         check_tasks(vehicle, tasks)
         if scheduler is not None:
             check_scheduler(scheduler)
-    qs = quasi_static.run(vehicle, states, mesh)
+    qs = quasi_static.run(vehicle, states, mesh, steering)
     cases = [c.load_case for c in qs.cases]
     t0 = time.perf_counter()
     done = run_batch(vehicle, list(tasks), n_workers, scheduler, progress) if tasks else []

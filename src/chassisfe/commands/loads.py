@@ -11,6 +11,7 @@ from ..analyses import loads as loads_analysis
 from ..analyses.cluster import check_scheduler, check_workers
 from ..analyses.loads import MANOEUVRES, check_tasks, make_tasks, model_overrides, parse_value
 from ..analyses.manoeuvre import MAX_MODES
+from ..analyses.quasi_static import STEERING
 from ..errors import InputError
 from ..fe.mesh import MeshOptions
 from ..io.outdir import check_target, staged_output
@@ -88,6 +89,9 @@ def register(app: typer.Typer) -> None:
         state: list[str] = typer.Option(None, "--state", help="a quasi-static state "
                                         "name:ax,ay,nz (g, g, vertical load factor); repeat "
                                         "for several; default: the standard set"),
+        steering: str = typer.Option("held", help="quasi-static states: held (the driver "
+                                     "holds the wheel; the rack force is the force to hold "
+                                     "it) or free (the rack on its mount springs, Table 3.4)"),
         order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
         elements: int = typer.Option(4, help="chassis elements per member"),
         manoeuvres: str = typer.Option("", "--manoeuvres", help="comma-separated manoeuvres "
@@ -117,6 +121,9 @@ def register(app: typer.Typer) -> None:
         with user_errors():
             check_target(out)
             states = parse_states(state) if state else STANDARD_STATES
+            if steering not in STEERING:
+                raise InputError(f"must be {' or '.join(STEERING)}, got {steering!r}",
+                                 field="--steering")
             with option_errors():
                 mesh = MeshOptions(order=order, elements_per_member=elements)
             # every manoeuvre option, --workers and --scheduler before anything is read or
@@ -159,7 +166,7 @@ def register(app: typer.Typer) -> None:
                      + (scheduler or f"{workers} local workers"))
             console.print(f"  {label}", highlight=False, markup=False)
             result = loads_analysis.run(vehicle, states, mesh, tasks, workers, scheduler,
-                                        progress)
+                                        progress, steering)
             with step(f"writing {out}"), staged_output(out) as stage:
                 summary = write_loads(stage, result, command_line())
                 build_report(stage, vehicle)
