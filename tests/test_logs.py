@@ -111,7 +111,11 @@ def test_plain_csv_units_in_names_a_row_or_the_map(tmp_path):
 
 
 @pytest.mark.parametrize("text, message", [
-    ("time,damper [furlong]\n0,1\n1,2\n", r"a.csv:1: damper: unknown unit 'furlong'"),
+    ("time,damper [bananas]\n0,1\n1,2\n", r"a.csv:1: damper: unknown unit 'bananas'"),
+    ("time,damper [degC]\n0,1\n1,2\n", r"a.csv:1: damper: unit 'degC' is not a unit of "
+                                         "length"),
+    ("time,damper\n0,1\n1,2\n", r"a.csv:1: damper: unit '\(none\)' is not a unit of length, "
+                                 r"which a spring_dl channel needs \(give it as units:"),
     ("time,damper\n0,1\n0,2\n", r"a.csv:3: time: time must increase"),
     ("time,damper\n0,1\n1,x\n", r"a.csv:3: not a number"),
     ("speed,damper\n0,1\n1,2\n", "no time column"),
@@ -121,7 +125,7 @@ def test_bad_logs_name_file_and_line(tmp_path, text, message):
     p = tmp_path / "a.csv"
     p.write_text(text)
     with pytest.raises(InputError, match=message):
-        read_log(p)
+        read_log(p, quantities={"damper": "spring_dl"})
 
 
 MAP = """\

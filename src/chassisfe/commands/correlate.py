@@ -63,14 +63,19 @@ def correlate(
         with step("reading the vehicle, the map and the log"):
             vehicle = load_vehicle(example).with_variant(variant)
             cmap = load_channel_map(channel_map)
-            lg = read_log(log, {c.channel: c.units for c in cmap.channels if c.units})
+            lg = read_log(log, {c.channel: c.units for c in cmap.channels if c.units},
+                          {c.channel: c.quantity for c in cmap.channels})
             series = measured_series(lg, cmap, vehicle)
             speed = logged_speed(series, cmap) if cmap.test.kind == "bump" else None
         options = CorrelateOptions(ramp_time=ramp, hold_time=hold, model_kwargs=dict(
             n_modes=modes, mesh=MeshOptions(order=order, elements_per_member=elements)))
-        console.print(f"  {lg.format} log, {len(lg.channels)} channels at "
+        console.print(f"  {lg.format} log, {len(lg.channels)} mapped channels at "
                       f"{lg.sample_rate:.1f} Hz; test {cmap.test.kind}" + (
                           f", logged speed {speed:.3f} m/s" if speed else ""), highlight=False)
+        if lg.ignored:
+            console.print(f"  note: {len(lg.ignored)} channels not in the map, not read: "
+                          + ", ".join(f"{n} ({u})" if u else n for n, u in lg.ignored.items()),
+                          highlight=False)
         if fit:
             with step(f"calibrating {', '.join(fit)}"):
                 for name in fit:

@@ -14,7 +14,12 @@ log records and the processing settings, one YAML file read into a
       Acc Z:         {quantity: acceleration, axis: z, node: FB1}
       Gyro X:        {quantity: angular_rate, axis: x}
       SG front:      {quantity: strain, member: [FB1, FLCAF1], position: 0.5,
-                      angle_deg: 90, direction: axial, gauge_factor: 2.11}
+                      angle_deg: 90, direction: axial, gauge_factor: 2.11,
+                      tolerance: {nrmse: 0.05, r2: 0.95}}
+    tolerance: {nrmse: 0.10}      # every channel's pass/fail, unless its own says otherwise
+
+A channel of the log that the map does not name is not read (the correlation notes it); a
+mapped channel's unit (the file's, or ``units:``) must be of its quantity's kind.
 """
 
 from __future__ import annotations
@@ -24,12 +29,16 @@ from pathlib import Path
 from ..errors import InputError
 from ..model.testlog import (DIRECTIONS, DYNAMIC, QUANTITIES, TEST_KINDS, ChannelMap,
                              ChannelSpec, TestSpec)
-from .logger_csv import si
+from .logger_csv import convert
 from .yaml_doc import YamlDoc, mapping, number, read_input, text
 
 CHANNEL_FIELDS = ("quantity", "corner", "axis", "node", "position", "position_mm", "member",
                   "angle_deg", "facing", "direction", "gauge_factor", "logger_gauge_factor", "sign",
-                  "scale", "offset", "units", "fit", "weight")
+                  "scale", "offset", "units", "fit", "weight", "tolerance")
+#: pass/fail limits of a channel: nrmse and rms (the channel's display units: ue, mm, deg/s,
+#: g, N, m/s) at most, r2 at least (where the signal varies), peak_percent: the same-sign
+#: peak's error at most this % of the measured peak
+TOLERANCES = ("nrmse", "r2", "rms", "peak_percent")
 NEEDS = {"spring_dl": ("corner",), "wheel_speed": ("corner",), "acceleration": ("axis",),
          "angular_rate": ("axis",), "strain": ("member", "position", "gauge_factor")}
 
@@ -39,7 +48,9 @@ def load_channel_map(path: str | Path) -> ChannelMap:
     if not path.is_file():
         raise InputError("channel map not found", file=str(path))
     doc = YamlDoc(read_input(path, "channel map"), str(path))
-    top = mapping(doc, doc.data, (), ("test", "processing", "channels"), ("channels",))
+    top = mapping(doc, doc.data, (), ("test", "processing", "channels", "tolerance"),
+                  ("channels",))
+    default_tol = _tolerance(doc, top.get("tolerance"), ("tolerance",))
     t = mapping(doc, top.get("test") or {}, ("test",),
                 ("kind", "height_mm", "length_mm", "corners", "after_s", "support", "tyre"))
     kind = t.get("kind", "bump")
@@ -73,11 +84,24 @@ def load_channel_map(path: str | Path) -> ChannelMap:
     chans = mapping(doc, top["channels"], ("channels",))
     if not chans:
         raise doc.error(("channels",), "names no channel")
-    specs = [_channel(doc, str(name), value) for name, value in chans.items()]
+    specs = [_channel(doc, str(name), value, default_tol) for name, value in chans.items()]
     return ChannelMap(tuple(specs), test, rate, cutoff, order, max_lag, str(path))
 
 
-def _channel(doc: YamlDoc, name: str, value) -> ChannelSpec:
+def _tolerance(doc: YamlDoc, value, path: tuple) -> dict:
+    if value is None:
+        return {}
+    t = mapping(doc, value, path, TOLERANCES)
+    out = {}
+    for key, v in t.items():
+        if key == "r2":
+            out[key] = number(doc, v, path + (key,), None, maximum=1.0)
+        else:
+            out[key] = number(doc, v, path + (key,), 0, True)
+    return out
+
+
+def _channel(doc: YamlDoc, name: str, value, default_tol: dict | None = None) -> ChannelSpec:
     p = ("channels", name)
     c = mapping(doc, value, p, CHANNEL_FIELDS, ("quantity",))
     q = c["quantity"]
@@ -137,10 +161,12 @@ def _channel(doc: YamlDoc, name: str, value) -> ChannelSpec:
         kw["sign"] = float(c["sign"])
     if "units" in c:
         try:
-            si(str(c["units"]))
+            convert([0.0], str(c["units"]), q)
         except InputError as exc:
             raise doc.error(p + ("units",), exc.detail) from None
         kw["units"] = str(c["units"])
+    tol = {**(default_tol or {}), **_tolerance(doc, c.get("tolerance"), p + ("tolerance",))}
+    kw["tolerance"] = tuple(sorted(tol.items()))
     fit = c.get("fit", q in DYNAMIC)
     if not isinstance(fit, bool):
         raise doc.error(p + ("fit",), f"must be true or false, got {fit!r}")

@@ -21,15 +21,20 @@ The layouts, as documented publicly and as the exports seen in public code look:
 - **plain**: one header row with a time column (``time``, ``Time``, ``t``), units either in a
   second row or in the names (``speed [km/h]``, ``speed (km/h)``), or given in the channel map.
 
-Units are converted to SI (:data:`UNITS`); an unknown unit is an error naming the file, the
-line and the channel. Empty cells are NaN.
+Any of the three may be comma-, tab- or ``;``-separated, the last two with decimal commas
+(``io/delimited.py``).
+
+Units are read by pint (``chassisfe.units.parse_unit``: every unit a logger writes, ``C``,
+``degC``, ``#``, ``lambda``, ``Nm``, ``us``, ``G``...). Given the channel map's quantities
+(``read_log(..., quantities=)``), only the mapped channels are converted, each to its
+quantity's SI unit; a mapped channel whose unit is not of its quantity's kind (or no unit at
+all) is the one error, naming the file, the units row's line and the channel; the other
+channels are left out and listed in ``Log.ignored``. Without quantities every channel whose
+unit pint knows is converted to SI (the others listed in ``Log.ignored``). Empty cells are NaN.
 """
 
 from __future__ import annotations
 
-import csv
-import io
-import math
 import re
 from pathlib import Path
 
@@ -37,79 +42,97 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.testlog import Log, LoggedChannel
+from ..units import UnitError, is_voltage_ratio, parse_unit, to_si, to_unit
+from .delimited import Table, read_table
 from .yaml_doc import read_input
 
 G = 9.80665
-#: unit (lower case, as the file spells it) -> (factor to SI, SI unit); "" is dimensionless
-UNITS = {
-    "": (1.0, "1"), "1": (1.0, "1"), "-": (1.0, "1"), "%": (0.01, "1"),
-    "s": (1.0, "s"), "sec": (1.0, "s"), "ms": (1e-3, "s"), "min": (60.0, "s"),
-    "m": (1.0, "m"), "mm": (1e-3, "m"), "cm": (1e-2, "m"), "km": (1e3, "m"),
-    "in": (0.0254, "m"), "ft": (0.3048, "m"),
-    "m/s": (1.0, "m/s"), "km/h": (1 / 3.6, "m/s"), "kph": (1 / 3.6, "m/s"),
-    "mph": (0.44704, "m/s"), "ft/s": (0.3048, "m/s"), "mm/s": (1e-3, "m/s"),
-    "m/s^2": (1.0, "m/s^2"), "m/s2": (1.0, "m/s^2"), "m/s/s": (1.0, "m/s^2"),
-    "m/s²": (1.0, "m/s^2"), "g": (G, "m/s^2"),
-    "rad": (1.0, "rad"), "deg": (math.pi / 180, "rad"), "°": (math.pi / 180, "rad"),
-    "rad/s": (1.0, "rad/s"), "deg/s": (math.pi / 180, "rad/s"),
-    "°/s": (math.pi / 180, "rad/s"), "rpm": (2 * math.pi / 60, "rad/s"),
-    "n": (1.0, "N"), "kn": (1e3, "N"), "lbf": (4.4482216152605, "N"),
-    "pa": (1.0, "Pa"), "kpa": (1e3, "Pa"), "bar": (1e5, "Pa"), "psi": (6894.757293168, "Pa"),
-    "ue": (1e-6, "1"), "µε": (1e-6, "1"), "με": (1e-6, "1"), "microstrain": (1e-6, "1"),
-    "strain": (1.0, "1"), "mv/v": (1e-3, "V/V"), "v": (1.0, "V"), "mv": (1e-3, "V"),
-    "hz": (1.0, "Hz"),
-}
-TIME_NAMES = ("time", "t", "time_s", "elapsed time")
+TIME_NAMES = ("time", "t", "time_s", "elapsed time", "zeit", "temps", "tiempo")
 _CLOCK = re.compile(r"^\d{1,2}:\d{2}")
 _BRACKET = re.compile(r"^(.*?)\s*[\[(]([^\])]*)[\])]\s*$")
+#: quantity (model/testlog.QUANTITIES) -> the units its channel may be in: (pint target, the
+#: SI unit's name) in order of preference
+QUANTITY_UNITS = {
+    "spring_dl": (("m", "m"),), "rack_travel": (("m", "m"),),
+    "wheel_speed": (("m/s", "m/s"), ("radian/s", "rad/s")),
+    "speed": (("m/s", "m/s"),), "acceleration": (("m/s**2", "m/s^2"),),
+    "angular_rate": (("radian/s", "rad/s"),), "strain": (("dimensionless", "1"),),
+    "twist_load": (("N", "N"),),
+}
+KIND = {"spring_dl": "length", "rack_travel": "length", "wheel_speed": "speed or rotation rate",
+        "speed": "speed", "acceleration": "acceleration", "angular_rate": "angular rate",
+        "strain": "strain (or mV/V)", "twist_load": "force"}
 
 
 def si(unit: str, file: str = "", line: int | None = None, field: str | None = None):
-    """(factor, SI unit) of a unit spelled as a logger spells it."""
-    key = unit.strip().lower().replace(" ", "")
-    if key in UNITS:
-        return UNITS[key]
-    raise InputError(f"unknown unit {unit!r} (known: {', '.join(sorted(set(UNITS) - {''}))})",
-                     file=file, line=line, field=field)
-
-
-def _is_number(cell: str) -> bool:
+    """(factor, SI unit) of a multiplicative unit as a logger spells it (not a temperature)."""
     try:
-        float(cell)
-        return True
-    except ValueError:
-        return False
+        values, name = to_si([0.0, 1.0], unit)
+    except UnitError as exc:
+        raise InputError(str(exc), file=file, line=line, field=field) from None
+    return float(values[1] - values[0]), name
 
 
-def _numeric_row(row: list[str]) -> bool:
-    cells = [c.strip() for c in row]
-    return bool(cells) and bool(cells[0]) and all(_is_number(c) or c == "" for c in cells)
+def convert(values, unit: str, quantity: str, file: str = "", line: int | None = None,
+            field: str | None = None):
+    """(values in SI, SI unit) of a channel of ``quantity`` logged in ``unit``: a length to m,
+    a wheel speed to m/s or rad/s, a strain to 1 (mV/V kept as V/V)...; a unit of another
+    kind is an InputError naming file, line and channel."""
+    if quantity == "strain" and is_voltage_ratio(unit):
+        return to_unit(values, unit, "dimensionless"), "V/V"
+    options = QUANTITY_UNITS[quantity]
+    try:
+        parse_unit(unit)
+    except UnitError as exc:
+        raise InputError(f"{exc} (a {quantity} channel needs a unit of {KIND[quantity]})",
+                         file=file, line=line, field=field) from None
+    for target, name in options:
+        try:
+            return to_unit(values, unit, target), name
+        except UnitError:
+            continue
+    hint = " (give it as units: in the channel map)" if not unit.strip() else ""
+    raise InputError(f"unit {unit or '(none)'!r} is not a unit of {KIND[quantity]}, which a "
+                     f"{quantity} channel needs{hint}", file=file, line=line, field=field)
 
 
-def read_log(path: str | Path, units: dict[str, str] | None = None) -> Log:
+def read_log(path: str | Path, units: dict[str, str] | None = None,
+             quantities: dict[str, str] | None = None) -> Log:
     """The log of a MoTeC, AiM or plain CSV (the format from its first row); ``units``
-    (channel -> unit) fill or override the file's."""
+    (channel -> unit) fill or override the file's; ``quantities`` (channel -> quantity, the
+    channel map's): convert those channels only (module docstring)."""
     path = Path(path)
     if not path.is_file():
         raise InputError("log file not found", file=str(path))
-    try:
-        rows = list(csv.reader(io.StringIO(read_input(path, "log file"), newline="")))
-    except csv.Error as e:
-        raise InputError(f"not a CSV file: {e}", file=str(path)) from None
+    table = read_table(read_input(path, "log file"), str(path))
+    rows = table.rows
     if not rows:
         raise InputError("empty log file", file=str(path))
     first = " ".join(rows[0]).lower()
     if "motec csv file" in first:
-        return _read_exported(rows, str(path), "motec", units or {})
-    if "aim csv file" in first:
-        return _read_exported(rows, str(path), "aim", units or {})
-    return _read_plain(rows, str(path), units or {})
+        fmt = "motec"
+    elif "aim csv file" in first:
+        fmt = "aim"
+    else:
+        fmt = "plain"
+    reader = _read_plain if fmt == "plain" else _read_exported
+    names, unit_cells, start, meta, unit_line = reader(table, str(path), fmt, units or {})
+    return _build(table, names, unit_cells, start, str(path), fmt, meta, units or {},
+                  unit_line, quantities)
 
 
-def _read_exported(rows, file: str, fmt: str, override: dict) -> Log:
+def _is_time_unit(cell: str) -> bool:
+    try:
+        return bool(cell) and parse_unit(cell).dimensionality == parse_unit("s").dimensionality
+    except UnitError:
+        return False
+
+
+def _read_exported(table: Table, file: str, fmt: str, override: dict):
+    rows = table.rows
     meta, k = {}, 0
     while k < len(rows):
-        cells = [c.strip() for c in rows[k]]
+        cells = rows[k]
         if not any(cells):
             k += 1
             continue
@@ -130,44 +153,53 @@ def _read_exported(rows, file: str, fmt: str, override: dict) -> Log:
     if k == len(rows):
         raise InputError(f"no channel names row (a row starting with \"Time\") in this {fmt} "
                          "export", file=file)
-    names, name_line = [c.strip() for c in rows[k]], k + 1
+    names, name_line = list(rows[k]), k + 1
     j, units_row = k + 1, None
-    while j < len(rows) and not _numeric_row(rows[j]):
-        cells = [c.strip() for c in rows[j]]
-        if any(cells) and cells[0].lower() in ("s", "sec", "ms") and units_row is None:
+    while j < len(rows) and not table.numeric_row(rows[j]):
+        cells = rows[j]
+        if any(cells) and _is_time_unit(cells[0]) and units_row is None:
             units_row = (cells, j + 1)
         j += 1
     if units_row is None and fmt == "aim" and not override:
         raise InputError("no units row (first cell s or sec) between the channel names and "
                          "the samples", file=file, line=name_line)
-    units = units_row[0] if units_row else [""] * len(names)
-    return _build(names, units, rows, j, file, fmt, meta, override,
-                  units_row[1] if units_row else name_line)
+    unit_cells = units_row[0] if units_row else [""] * len(names)
+    return names, unit_cells, j, meta, units_row[1] if units_row else name_line
 
 
-def _read_plain(rows, file: str, override: dict) -> Log:
-    names = [c.strip() for c in rows[0]]
+def _read_plain(table: Table, file: str, fmt: str, override: dict):
+    rows = table.rows
+    k = 0
+    while k < len(rows) and (not any(rows[k]) or rows[k][0].startswith("#")):
+        k += 1                                       # blank and # comment lines first
+    if k == len(rows):
+        raise InputError("no header row", file=file)
+    names = list(rows[k])
     units = [""] * len(names)
     for i, n in enumerate(names):
         m = _BRACKET.match(n)
         if m:
             names[i], units[i] = m.group(1).strip(), m.group(2).strip()
-    start, unit_line = 1, 1
-    if len(rows) > 1 and not _numeric_row(rows[1]):
-        units, start, unit_line = [c.strip() for c in rows[1]], 2, 2
+    start, unit_line = k + 1, k + 1
+    if len(rows) > k + 1 and not table.numeric_row(rows[k + 1]):
+        units, start, unit_line = list(rows[k + 1]), k + 2, k + 2
     if not names or names[0].lower() not in TIME_NAMES and not any(
             n.lower() in TIME_NAMES for n in names):
-        raise InputError(f"no time column (one of {', '.join(TIME_NAMES)}) in the header",
-                         file=file, line=1)
-    return _build(names, units, rows, start, file, "plain", {}, override, unit_line)
+        sep = {"\t": "tab", ";": "';'", ",": "','"}[table.delimiter]
+        raise InputError(f"no time column (one of {', '.join(TIME_NAMES)}) in the header "
+                         f"(read as {sep}-separated: {', '.join(names[:6])})", file=file,
+                         line=k + 1)
+    return names, units, start, {}, unit_line
 
 
-def _build(names, units, rows, start, file, fmt, meta, override, unit_line) -> Log:
+def _build(table: Table, names, units, start, file, fmt, meta, override, unit_line,
+           quantities) -> Log:
+    rows = table.rows
     lower = [n.lower() for n in names]
     it = next(i for i, n in enumerate(lower) if n in TIME_NAMES)
     data, lines = [], []
     for j in range(start, len(rows)):
-        cells = [c.strip() for c in rows[j]]
+        cells = rows[j]
         if not any(cells):
             continue
         if len(cells) > len(names) and not any(cells[len(names):]):
@@ -176,26 +208,26 @@ def _build(names, units, rows, start, file, fmt, meta, override, unit_line) -> L
             raise InputError(f"{len(cells)} values, the names row has {len(names)}",
                              file=file, line=j + 1)
         try:
-            data.append([float(c) if c else math.nan for c in cells])
+            data.append([table.number(c) for c in cells])
         except ValueError:
-            raise InputError(f"not a number in {','.join(cells)[:60]!r}", file=file,
-                             line=j + 1) from None
+            raise InputError(f"not a number in {table.delimiter.join(cells)[:60]!r}",
+                             file=file, line=j + 1) from None
         lines.append(j + 1)
     if len(data) < 2:
         raise InputError("needs at least two samples", file=file)
     arr = np.array(data)
     t_unit = override.get(names[it], units[it] if it < len(units) else "") or "s"
-    f_t, si_t = si(t_unit, file, unit_line, names[it])
-    if si_t != "s":
-        raise InputError(f"time column in {t_unit!r}, not a time unit", file=file,
-                         line=unit_line, field=names[it])
-    t = arr[:, it] * f_t
+    try:
+        t = to_unit(arr[:, it], t_unit, "s", "time")
+    except UnitError as exc:
+        raise InputError(f"time column: {exc}", file=file, line=unit_line,
+                         field=names[it]) from None
     bad = np.flatnonzero(~(np.diff(t) > 0))
     if len(bad) or not np.all(np.isfinite(t)):
         line = lines[int(bad[0]) + 1] if len(bad) else None
         raise InputError("time must increase from sample to sample", file=file, line=line,
                          field=names[it])
-    channels, seen = {}, {names[it]: 1}
+    channels, ignored, seen = {}, {}, {names[it]: 1}
     for i, n in enumerate(names):
         if i == it or not n:
             continue
@@ -205,6 +237,16 @@ def _build(names, units, rows, start, file, fmt, meta, override, unit_line) -> L
         else:
             seen[n] = 1
         unit = override.get(n, units[i] if i < len(units) else "")
-        factor, si_unit = si(unit, file, unit_line, n)
-        channels[n] = LoggedChannel(n, unit, si_unit, arr[:, i] * factor)
-    return Log(t, channels, fmt, meta, file)
+        if quantities is not None:
+            if n not in quantities:
+                ignored[n] = unit
+                continue
+            values, si_unit = convert(arr[:, i], unit, quantities[n], file, unit_line, n)
+        else:
+            try:
+                values, si_unit = to_si(arr[:, i], unit)
+            except UnitError:
+                ignored[n] = unit
+                continue
+        channels[n] = LoggedChannel(n, unit, si_unit, values)
+    return Log(t, channels, fmt, meta, file, ignored)

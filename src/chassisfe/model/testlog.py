@@ -40,13 +40,16 @@ class LoggedChannel:
 @dataclass(frozen=True, eq=False)
 class Log:
     """A logger export: ``time`` (s, the logger's clock), channels by name, the file's
-    metadata (``format``: motec, aim or plain) and its file name."""
+    metadata (``format``: motec, aim or plain) and its file name; ``ignored``: the channels
+    left out (name -> unit as the file spells it): not in the channel map, or, read without
+    one, in a unit pint does not know."""
 
     time: np.ndarray
     channels: dict[str, LoggedChannel]
     format: str
     metadata: dict = field(default_factory=dict)
     file: str = ""
+    ignored: dict[str, str] = field(default_factory=dict)
 
     @property
     def sample_rate(self) -> float:
@@ -65,7 +68,9 @@ class ChannelSpec:
     pair) and ``gauge_factor`` for a strain gauge (``analyses/strain_gauges.py``). The logged
     values are converted to SI, then ``value = sign * (scale * x + offset)``; ``units``
     overrides the file's (a plain CSV without units). ``fit``: the channel enters the
-    alignment and the calibration; ``weight`` its weight there.
+    alignment and the calibration; ``weight`` its weight there. ``tolerance``: the pass/fail
+    limits (``nrmse``, ``r2``, ``rms`` in the display unit, ``peak_percent``) as (key, value)
+    pairs; none: no verdict.
     """
 
     channel: str
@@ -86,6 +91,7 @@ class ChannelSpec:
     units: str | None = None
     fit: bool = True
     weight: float = 1.0
+    tolerance: tuple[tuple[str, float], ...] = ()
 
     @property
     def label(self) -> str:
