@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from chassis_balance import case_residuals, tube_inertia
 from cli_runner import run_cli
 
 from chassisfe.analyses import quasi_static, strength
@@ -33,51 +34,24 @@ def own_car():
     return vehicle, quasi_static.run(vehicle), build_chassis(vehicle).model
 
 
-def _tube_inertia(vehicle):
-    """The frame's mass, centre and inertia tensor about that centre from its tubes' geometry
-    (independent of the FE mass matrix): each tube a slender rod of rho A L at its middle,
-    with its own m L^2 / 12 about its middle normal to its axis."""
-    frame, xyz = vehicle.frame, vehicle.frame.xyz
-    index = {n: i for i, n in enumerate(frame.names)}
-    rods = []
-    for member in frame.members:
-        a, b = xyz[index[member.a]], xyz[index[member.b]]
-        rho = frame.materials[member.material or frame.default_material].rho
-        rods.append((rho * frame.sections[member.section].area * np.linalg.norm(b - a), a, b))
-    m = sum(r[0] for r in rods)
-    centre = sum(r[0] * (r[1] + r[2]) / 2 for r in rods) / m
-    inertia = np.zeros((3, 3))
-    for mass, a, b in rods:
-        d, L = (a + b) / 2 - centre, np.linalg.norm(b - a)
-        e = (b - a) / L
-        inertia += mass * (d @ d * np.eye(3) - np.outer(d, d))
-        inertia += mass * L**2 / 12 * (np.eye(3) - np.outer(e, e))
-    return m, centre, inertia
-
-
 def test_the_pickups_loads_give_the_chassis_its_m_a(own_car):
     """Sum of the pickup forces = m_c (a - g) (x, y, z), and their moment about the chassis's
     centre of mass = I_c alpha (Euler; alpha is the case's yaw, 0.016 rad/s^2 in the combined
     case where the tyres' lateral split leaves the car a yaw moment), to 1e-6 of the largest
     pickup load; no chassis node but a pickup carries anything."""
     vehicle, result, chassis = own_car
-    m_c, centre, inertia = _tube_inertia(vehicle)
+    m_c, centre, inertia = tube_inertia(vehicle)
     assert np.isclose(m_c, chassis.structural_mass(), rtol=1e-9)
     off = {n for c in vehicle.suspension.corners for n in c.off_frame_points()}
     size = float(np.ptp(chassis.xyz, axis=0).max())
     for qs in result.cases:
         case = qs.load_case
         assert off <= set(case.loads), case.name               # every off-frame pickup
-        F = np.array([v[:3] for v in case.loads.values()])
-        largest = np.linalg.norm(F, axis=1).max()
-        g = np.asarray(case.gravity)
-        expected = m_c * (np.asarray(case.acceleration) - g)
-        assert np.linalg.norm(F.sum(0) - expected) < 1e-6 * largest, case.name
-        r = np.array([chassis.xyz[chassis.node(n)] for n in case.loads]) - centre
-        moment = np.cross(r, F).sum(0) + sum(np.asarray(v[3:]) for v in case.loads.values()
-                                            if len(v) == 6)
-        euler = inertia @ np.asarray(case.angular_acceleration)
-        assert np.linalg.norm(moment - euler) < 1e-6 * largest * size, (case.name, moment)
+        assert not any(case.angular_velocity), case.name
+        force, moment, largest = case_residuals(
+            case, lambda n: chassis.xyz[chassis.node(n)], m_c, centre, inertia)
+        assert np.linalg.norm(force) < 1e-6 * largest, case.name
+        assert np.linalg.norm(moment) < 1e-6 * largest * size, (case.name, moment)
         assert qs.stray_n < 1e-6 * largest                    # was 228-856 N
         rockers = [np.linalg.norm(case.loads[n][:3]) for n in off if "ROCKER" in n]
         assert min(rockers) > 10.0                            # they carry real load

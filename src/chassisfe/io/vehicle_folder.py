@@ -385,11 +385,17 @@ def load_vehicle(folder: str | Path) -> Vehicle:
         except InputError as exc:
             raise doc.fail(exc.detail, "material") from None
     if spec.get("abaqus") is not None:   # the frame from an Abaqus deck (docs/own-car.md)
-        for key in ("nodes", "lines", "sections"):
+        for key in ("nodes", "lines"):
             if spec.get(key) is not None:
                 raise doc.fail("give the frame as abaqus: or as nodes:/lines:, not both", key)
         frame = read_abaqus(_file(doc, folder, spec["abaqus"], "abaqus"), units).frame
         frame = frame.replace(masses=masses)
+        # a sections table beside a deck only adds keys for the variants' resize (what
+        # chassisfe optimise writes): the deck's *BEAM SECTIONs are its own
+        clash = sorted(set(sections) & set(frame.sections))
+        if clash:
+            raise doc.fail(f"the table redefines the deck's section {clash[0]!r}: with "
+                           "abaqus: it may only add keys (for a variant's resize)", "sections")
     else:
         for key in ("nodes", "lines"):
             _file(doc, folder, _require(spec, key, doc), key)

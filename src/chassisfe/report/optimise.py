@@ -65,10 +65,16 @@ def write_vehicle_variant(folder: Path, result, name: str = "optimised") -> None
         variant = yaml.safe_load("\n".join(["x:"] + lines))["x"]
         data["variants"] = {**(data["variants"] or {}), **variant}
         text = "# rewritten by chassisfe optimise\n" + yaml.safe_dump(data, sort_keys=False)
-    if any(not s.key.isdigit() for _, _, s in entries):
-        rows = "".join(f"{s.key},tube,{s.dims[0] * 1e3:.4f},{s.dims[1] * 1e3:.4f},mm\n"
-                       for _, _, s in entries if not s.key.isdigit())
-        table = data.get("sections")
+    # one row per new key (two groups may take the same size; the folder's own table may
+    # define it already: a key given twice is refused when the folder is read)
+    extra = {s.key: s for _, _, s in entries if not s.key.isdigit()}
+    table = data.get("sections")
+    if table and extra:
+        have = {row.split(",")[0].strip() for row in (folder / table).read_text().splitlines()}
+        extra = {k: s for k, s in extra.items() if k not in have}
+    if extra:
+        rows = "".join(f"{k},tube,{s.dims[0] * 1e3:.4f},{s.dims[1] * 1e3:.4f},mm\n"
+                       for k, s in extra.items())
         if table:
             with (folder / table).open("a") as handle:
                 handle.write(rows)
