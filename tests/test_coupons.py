@@ -106,7 +106,7 @@ def test_reduction_is_the_standards_formulas_by_hand(made_up):
     assert s["E1"].mean == pytest.approx(m, rel=1e-14)
     assert s["E1"].std == pytest.approx(sd, rel=1e-12)
     assert s["E1"].cv_percent == pytest.approx(100 * sd / m, rel=1e-12)
-    assert s["E2"].std == 0.0 and s["E2"].n == 1
+    assert s["E2"].std is None and s["E2"].cv_percent is None and s["E2"].n == 1
     # the card: means, transversely isotropic where not measured, nu23 as given
     mat = r.material
     assert mat.E1 == pytest.approx(m, rel=1e-14)
@@ -147,7 +147,9 @@ def test_cli_writes_the_card(made_up, tmp_path):
 
 @pytest.mark.parametrize("edit, message", [
     (("t0-1.csv", "load_N,axial_strain\n0,0\n100,0.002\n"), "reaches only 2000 microstrain"),
-    (("t0-1.csv", "force,axial_strain\n0,0\n1,1\n"), "no load column"),
+    (("t0-1.csv", "force,axial_strain\n0,0\n1,1\n"),
+         r"t0-1.csv:1: force: unit '\(none\)' is not a unit of force"),
+        (("t0-1.csv", "time_s,axial_strain\n0,0\n1,1\n"), "no load column"),
     (("t0-1.csv", "load_N,axial_strain\n0,0\n1,x\n"), "t0-1.csv:3: not a number"),
 ])
 def test_bad_records_name_file_and_line(made_up, edit, message):

@@ -113,7 +113,7 @@ def strength(s: CouponSpecimen) -> float:
 @dataclass(frozen=True)
 class Statistic:
     """A property over the specimens: ``values`` per specimen, mean, sample standard deviation
-    (n - 1; 0 for one specimen) and coefficient of variation (%)."""
+    (n - 1) and coefficient of variation (%); one specimen has no spread (None for both)."""
 
     name: str
     units: str
@@ -130,15 +130,18 @@ class Statistic:
         return float(np.mean(self.values))
 
     @property
-    def std(self) -> float:
-        return float(np.std(self.values, ddof=1)) if self.n > 1 else 0.0
+    def std(self) -> float | None:
+        return float(np.std(self.values, ddof=1)) if self.n > 1 else None
 
     @property
-    def cv_percent(self) -> float:
+    def cv_percent(self) -> float | None:
+        if self.std is None:
+            return None
         return 100.0 * self.std / abs(self.mean) if self.mean else float("nan")
 
     def as_dict(self, scale: float = 1.0) -> dict:
-        return {"mean": self.mean / scale, "std": self.std / scale,
+        return {"mean": self.mean / scale,
+                "std": None if self.std is None else self.std / scale,
                 "cv_percent": self.cv_percent, "n": self.n, "method": self.method,
                 "specimens": {n: v / scale for n, v in zip(self.specimens, self.values)}}
 

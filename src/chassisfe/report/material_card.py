@@ -50,7 +50,8 @@ def write_card(mat: OrthotropicMaterial, path: Path, measured=None, assumed=None
 
 
 def write_specimen_table(statistics: dict, path: Path) -> Path:
-    """One row per specimen and property (SI values), then the mean, std and CV rows."""
+    """One row per specimen and property (SI values), then the mean, std and CV rows (no std
+    and CV rows for a property of one specimen: it has no spread)."""
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["property", "units", "specimen", "value"])
@@ -58,8 +59,9 @@ def write_specimen_table(statistics: dict, path: Path) -> Path:
             for name, v in zip(s.specimens, s.values):
                 w.writerow([prop, s.units, name, repr(float(v))])
             w.writerow([prop, s.units, "mean", repr(s.mean)])
-            w.writerow([prop, s.units, "std", repr(s.std)])
-            w.writerow([prop, "%", "cv", repr(s.cv_percent)])
+            if s.std is not None:
+                w.writerow([prop, s.units, "std", repr(s.std)])
+                w.writerow([prop, "%", "cv", repr(s.cv_percent)])
     return path
 
 
