@@ -220,6 +220,10 @@ def test_tasks_of_several_manoeuvres():
 
 # --- exit codes ----------------------------------------------------------------------------
 
+OPTIMISE_QUICK = ["--generations", "0", "--maxiter", "3", "--no-check",
+                  "--discrete-seconds", "2"]
+
+
 def test_a_failed_task_writes_the_rest_and_exits_3(tmp_path, monkeypatch):
     """One task fails in its worker (stood in for by the batch here; on Dask:
     tests/test_distill.py): the folder holds the quasi-static cases, summary.json marks the
@@ -243,16 +247,25 @@ def test_a_failed_task_writes_the_rest_and_exits_3(tmp_path, monkeypatch):
     assert not [p for p in tmp_path.iterdir() if p.name != "out"]   # no staging left
 
 
+@pytest.mark.slow            # ~8 s: the quasi-static cases of the hand-made car first
+def test_a_failed_task_stops_the_refresh_loop_with_exit_3(tmp_path, monkeypatch):
+    def batch(vehicle, tasks, n_workers=2, scheduler=None, progress=None):
+        return [TaskResult(t, None, "SolverError: the manoeuvre failed") for t in tasks]
+    monkeypatch.setattr(loads, "run_batch", batch)
+    out = tmp_path / "out"
+    result = run_cli(["optimise", str(EXAMPLE), "--out", str(out), "--refresh-loads",
+                      "--refresh-manoeuvres", "bump,skidpad", *OPTIMISE_QUICK], code=3)
+    text = result.output.strip().splitlines()[-1]
+    assert text.startswith("error: --refresh-manoeuvres: bump") and "failed" in text, text
+    assert not out.exists() and not list(tmp_path.iterdir())
+
+
 def _infeasible_design(tmp_path):
     text = (EXAMPLE / "design.yaml").read_text()
     design = tmp_path / "design.yaml"
     design.write_text(text.replace("twist_stiffness: {fraction_of_initial: 1.0}",
                                    "twist_stiffness: {fraction_of_initial: 10.0}"))
     return design
-
-
-OPTIMISE_QUICK = ["--generations", "0", "--maxiter", "3", "--no-check",
-                  "--discrete-seconds", "2"]
 
 
 @pytest.mark.slow            # ~10 s: the quasi-static cases, a few SLSQP iterations

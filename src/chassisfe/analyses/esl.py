@@ -77,14 +77,21 @@ def envelope_change(old: list[LoadCase], new: list[LoadCase]) -> dict:
             "peak_old_n": a.get(nodes[k], 0.0), "peak_new_n": b.get(nodes[k], 0.0)}
 
 
+class TaskFailed(SolverError):
+    """A manoeuvre task of the loop failed or did not complete: the loop stops (the optimum
+    would miss its loads); ``chassisfe optimise`` exits with code 3, nothing written."""
+
+
 def manoeuvre_cases(vehicle: Vehicle, tasks: list[loads.Task], workers: int = 2,
                     scheduler: str | None = None) -> list[LoadCase]:
     """The distilled critical instants of ``tasks`` run on Dask (``loads.run_batch``); a
-    failed task stops the loop with its one-line error (the optimum would miss its loads)."""
+    task that failed or did not complete stops the loop with its one-line error
+    (:class:`TaskFailed`)."""
     results = loads.run_batch(vehicle, tasks, workers, scheduler)
     for r in results:
-        if not r.ok:
-            raise SolverError(f"{r.task.label} on {vehicle.variant}: {r.error}")
+        if not r.completed:
+            why = r.error if not r.ok else f"did not complete ({r.distilled.summary['stop']})"
+            raise TaskFailed(f"{r.task.label} on {vehicle.variant}: {why}")
     return [c.case for r in results for c in r.distilled.cases]
 
 

@@ -17,8 +17,8 @@ from ..io.loadcases_file import load_loadcases
 from ..io.outdir import check_target, staged_output
 from ..io.vehicle_folder import load_vehicle
 from ..report.optimise import write_optimise, write_refresh
-from ._common import (EXIT_INFEASIBLE, command_line, console, option_errors, step,
-                      user_errors)
+from ._common import (EXIT_INFEASIBLE, EXIT_TASKS_FAILED, command_line, console,
+                      option_errors, print_error, step, user_errors)
 
 
 def register(app: typer.Typer) -> None:
@@ -95,7 +95,11 @@ def register(app: typer.Typer) -> None:
             with step(f"optimising {len(spec.groups)} gauges and {len(spec.panel_groups)} "
                       f"layups under {len(cases) + 1} load cases"):
                 if refresh_loads:
-                    loop = esl.run(vehicle, spec, options, cases, tasks)
+                    try:
+                        loop = esl.run(vehicle, spec, options, cases, tasks)
+                    except esl.TaskFailed as exc:         # nothing written, exit code 3
+                        print_error(f"--refresh-manoeuvres: {exc}")
+                        raise typer.Exit(code=EXIT_TASKS_FAILED) from None
                     result = loop.second
                 else:
                     result = optimise.run(vehicle, spec, cases, options)
