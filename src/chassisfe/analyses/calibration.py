@@ -165,6 +165,7 @@ class Calibration:
     message: str
     sigma: float
     dof: float
+    run: object = None               # the recreated run with the fitted values (a Dataset)
 
     def summary(self) -> dict:
         return {"parameters": {n: {"nominal": float(p0), "fitted": float(p),
@@ -255,6 +256,6 @@ def calibrate(vehicle: Vehicle, lg_series: dict[str, Series], cmap: ChannelMap,
     tq = float(stats.t.ppf(0.975, dof))
     return Calibration(tuple(names), p0, p, se, np.stack([p - tq * se, p + tq * se], axis=1),
                        cov, before, after, runs[0], float(res.cost), str(res.message),
-                       float(np.sqrt(sigma2)), dof)
+                       float(np.sqrt(sigma2)), dof, dataset(x))
 
 

@@ -23,10 +23,13 @@ maximises the summed normalised cross-correlation of the fit channels, refined t
 of a sample by a parabola through the peak; log time = model time + lag (a run driven by the
 log's own channels, the static twist or settle, is on the log's clock: lag 0, compared
 ``EDGE_PERIODS`` / cutoff in from the log's ends, clear of the filter's end effects).
-**Metrics** per channel over the compared window (:func:`metrics`): RMS error, RMS normalised
-by the measured range, the coefficient of determination R^2 = 1 - SS_res / SS_tot, the peak
-error (the simulated peak minus the measured one, peaks by magnitude) and the channel's own
-residual time lag after the common alignment.
+**Metrics** per channel over the compared window (``signals.metrics``): RMS and mean error,
+the RMS normalised by the measured range (NRMSE) and the coefficient of determination R^2 = 1 -
+SS_res / SS_tot where the measured signal varies (``signals.varies``: above three times its
+noise in the filter's band, the noise from the raw log's own sample-to-sample differences),
+the peak error (the simulated extreme of the same sign as the measured one, minus it) and the
+channel's own residual time lag after the common alignment; a channel the map gives a
+``tolerance`` passes or fails (:func:`verdict`).
 """
 
 from __future__ import annotations
@@ -37,9 +40,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import InputError
-from ..model.testlog import ChannelMap, ChannelSpec, Log
+from ..model.testlog import DISPLAY, ChannelMap, ChannelSpec, Log
 from ..model.vehicle import Vehicle
-from .signals import Series, estimate_lag, metrics, process
+from .signals import Series, estimate_lag, metrics, noise_level, process
 
 log = logging.getLogger(__name__)
 G_SAE = np.array([0.0, 0.0, 9.80665])         # gravity in SAE global axes (z down)
@@ -176,6 +179,43 @@ class Comparison:
     labels: dict[str, str]
     units: dict[str, str]
     not_simulated: dict[str, str] = field(default_factory=dict)
+    quantities: dict[str, str] = field(default_factory=dict)
+    verdicts: dict[str, dict | None] = field(default_factory=dict)
+    window: tuple[float, float] = (0.0, 0.0)
+
+
+def in_band_noise(s: Series, cutoff: float) -> float:
+    """The raw channel's white noise (``signals.noise_level``) left after the low-pass: times
+    sqrt(2 cutoff / its sample rate)."""
+    if len(s.time) < 3:
+        return 0.0
+    fs = 1.0 / float(np.median(np.diff(s.time)))
+    return noise_level(s.values) * float(np.sqrt(min(1.0, 2.0 * cutoff / fs)))
+
+
+def verdict(met: dict, spec: ChannelSpec) -> dict | None:
+    """Pass or fail against the channel's ``tolerance`` (None without one): nrmse at most,
+    r2 at least (both only where the signal varies), rms at most (in the display unit,
+    ``model/testlog.DISPLAY``), peak_percent: the same-sign peak error at most this % of the
+    measured peak. ``pass`` None when no check applies."""
+    tol = dict(spec.tolerance)
+    if not tol:
+        return None
+    factor = DISPLAY[spec.quantity][1]
+    checks = {}
+    if "nrmse" in tol and met["varies"]:
+        checks["nrmse"] = (met["nrms"], tol["nrmse"], met["nrms"] <= tol["nrmse"])
+    if "r2" in tol and met["varies"]:
+        checks["r2"] = (met["r2"], tol["r2"], met["r2"] >= tol["r2"])
+    if "rms" in tol:
+        v = met["rms_error"] * factor
+        checks["rms"] = (v, tol["rms"], v <= tol["rms"])
+    if "peak_percent" in tol and met["peak_measured"] != 0:
+        v = 100.0 * abs(met["peak_error"] / met["peak_measured"])
+        checks["peak_percent"] = (v, tol["peak_percent"], v <= tol["peak_percent"])
+    return {"pass": all(c[2] for c in checks.values()) if checks else None,
+            "checks": {k: {"value": float(v), "limit": float(lim), "pass": bool(ok)}
+                       for k, (v, lim, ok) in checks.items()}}
 
 
 def compare(lg_series: dict[str, Series], ds, cmap: ChannelMap, lag: float | None = None,
@@ -205,10 +245,15 @@ def compare(lg_series: dict[str, Series], ds, cmap: ChannelMap, lag: float | Non
                              f"(model {tt[0]:.3f}-{tt[-1]:.3f} s + lag {lag:.3f} s)")
         measured[n] = np.interp(tt + lag, mp.time, mp.values)
         simulated[n] = s.values
-        mets[n] = metrics(measured[n], s.values, cmap.rate)
+        mets[n] = metrics(measured[n], s.values, cmap.rate,
+                          in_band_noise(lg_series[n], cmap.cutoff))
+    specs = {c.channel: c for c in cmap.channels}
     return Comparison(tt, measured, simulated, lag, mets,
                       {n: s.label for n, s in sim.items()},
-                      {n: s.units for n, s in sim.items()}, missing)
+                      {n: s.units for n, s in sim.items()}, missing,
+                      {n: specs[n].quantity for n in sim},
+                      {n: verdict(mets[n], specs[n]) for n in sim},
+                      (float(tt[0]), float(tt[-1])) if len(tt) else (w0, w1))
 
 
 def _within(s: Series, t0: float, t1: float) -> Series:

@@ -91,20 +91,57 @@ def estimate_lag(measured: dict[str, Series], simulated: dict[str, Series], name
     return float(base0 + (lags0[0] + _parabolic(total, k)) / rate)
 
 
-def metrics(m: np.ndarray, s: np.ndarray, rate: float) -> dict:
-    """RMS error, normalised RMS (by the measured range), R^2, peak error (simulated peak
-    minus measured peak, by magnitude) and the residual time lag (s) of one channel."""
+#: a channel varies over the compared window when its standard deviation there is above this
+#: many times its noise in the filter's band, and its range above VARIES_RELATIVE of its level
+VARIES_NOISE = 3.0
+VARIES_RELATIVE = 0.02
+
+
+def noise_level(values: np.ndarray) -> float:
+    """The white noise of a raw channel (its own samples): the median absolute deviation of the
+    sample-to-sample differences, / sqrt(2) (a smooth signal changes little per sample, so the
+    differences are the noise's; a few steps do not move the median)."""
+    d = np.diff(values[np.isfinite(values)])
+    if len(d) < 2:
+        return 0.0
+    return float(1.4826 * np.median(np.abs(d - np.median(d))) / np.sqrt(2.0))
+
+
+def varies(m: np.ndarray, noise_in_band: float = 0.0) -> bool:
+    """Does the measured signal vary over the window (so that R^2 and the NRMSE mean
+    something)? Its standard deviation above VARIES_NOISE times the noise left in the filter's
+    band, and its range above VARIES_RELATIVE of its largest magnitude (a constant speed of
+    10 m/s with 0.05 m/s of noise does not)."""
+    span = float(m.max() - m.min()) if len(m) else 0.0
+    level = float(np.max(np.abs(m))) if len(m) else 0.0
+    return (span > 0 and float(np.std(m)) > VARIES_NOISE * noise_in_band
+            and span > VARIES_RELATIVE * level)
+
+
+def metrics(m: np.ndarray, s: np.ndarray, rate: float, noise_in_band: float = 0.0) -> dict:
+    """One channel's measured ``m`` against simulated ``s`` on the same samples: RMS error, the
+    mean error (simulated minus measured), NRMSE (RMS over the measured range) and R^2 = 1 -
+    SS_res / SS_tot where the signal varies (:func:`varies`, else NaN), the peak error (the
+    simulated extreme of the same sign as the measured one, minus it: the measured's
+    largest-magnitude sample decides max or min), and the channel's residual lag (s)."""
     e = s - m
     rms = float(np.sqrt(np.mean(e ** 2)))
     span = float(m.max() - m.min())
     ss_tot = float(np.sum((m - m.mean()) ** 2))
-    peak_m, peak_s = m[np.argmax(np.abs(m))], s[np.argmax(np.abs(s))]
+    moving = varies(m, noise_in_band)
+    k_m = int(np.argmax(np.abs(m)))
+    peak_m = float(m[k_m])
+    high = peak_m >= 0                     # the measured's extreme is a maximum
+    peak_s = float(s.max() if high else s.min())
     mv, sv = m - m.mean(), s - s.mean()
     c = signal.correlate(mv, sv, mode="full")
     lags = signal.correlation_lags(len(mv), len(sv), mode="full")
     k = int(np.argmax(c))
-    return {"rms_error": rms, "nrms": rms / span if span > 0 else float("nan"),
-            "r2": 1.0 - float(np.sum(e ** 2)) / ss_tot if ss_tot > 0 else float("nan"),
-            "peak_error": float(peak_s - peak_m), "peak_measured": float(peak_m),
-            "peak_simulated": float(peak_s),
+    nan = float("nan")
+    return {"rms_error": rms, "mean_error": float(np.mean(e)),
+            "nrms": rms / span if moving and span > 0 else nan,
+            "r2": 1.0 - float(np.sum(e ** 2)) / ss_tot if moving and ss_tot > 0 else nan,
+            "varies": bool(moving),
+            "peak_error": peak_s - peak_m, "peak_measured": peak_m,
+            "peak_simulated": peak_s, "peak_kind": "max" if high else "min",
             "lag_s": float((lags[0] + _parabolic(c, k)) / rate)}

@@ -17,7 +17,9 @@ from ..io.channel_map import load_channel_map
 from ..io.logger_csv import read_log
 from ..io.outdir import check_target, staged_output
 from ..io.vehicle_folder import load_vehicle
-from ..report.correlation import plot_overlays, write_metrics
+from ..report.correlation import (display_metrics, metric_text, plot_overlays, summary_of,
+                                  write_metrics, write_overlay_data)
+from ..report.correlation_page import build_correlation_page
 from ..report.datasets import save
 from ..report.summary import write_json
 from ._common import command_line, console, step, user_errors
@@ -51,8 +53,9 @@ def correlate(
     logged speed, steering and yaw; a static twist at the logged load; the car settled at
     rest), process both sides alike (resample, zero-phase low-pass), align by
     cross-correlation, and compare per channel (RMS, NRMS, R^2, peak error, lag); with --fit,
-    calibrate those parameters by least squares with 95 % intervals. Writes metrics.csv,
-    overlay plots, history.nc and summary.json."""
+    calibrate those parameters by least squares with 95 % intervals. Writes metrics.csv (in
+    microstrain, mm, deg/s, g, km/h under the map's channel names), overlay plots,
+    history.nc, summary.json and report.html."""
     with user_errors():
         check_target(out)
         for name in fit or ():
@@ -83,7 +86,7 @@ def correlate(
                 cal = calibrate(vehicle, series, cmap, tuple(fit), options,
                                 max_nfev=max_evaluations)
             comparisons = {"before": cal.before, "after": cal.after}
-            ds = None
+            ds = cal.run
         else:
             with step("recreating the test"):
                 ds = run_test(vehicle, series, cmap, options)
@@ -92,20 +95,24 @@ def correlate(
         with step(f"writing {out}"), staged_output(out) as stage:
             write_metrics(comparisons, stage / "metrics.csv")
             plot_overlays(comparisons, stage, vehicle.name)
+            write_overlay_data(comparisons, stage / "overlays.json")
             if ds is not None:
                 save(ds, stage / "history.nc")
-            summary = {"command": command_line(), "log": str(log), "format": lg.format,
-                       "logged_speed_m_per_s": speed,
-                       "comparisons": {k: {"lag_s": c.lag, "metrics": c.metrics,
-                                           "not_simulated": c.not_simulated}
-                                       for k, c in comparisons.items()}}
+            summary = {"command": command_line(), "vehicle": vehicle.name, "variant": variant,
+                       "log": str(log), "format": lg.format, "test": cmap.test.kind,
+                       "logged_speed_m_per_s": speed, "ignored_channels": lg.ignored,
+                       "processing": {"rate_hz": cmap.rate, "cutoff_hz": cmap.cutoff,
+                                      "order": cmap.order},
+                       "comparisons": summary_of(comparisons)}
             if cal is not None:
                 summary["calibration"] = cal.summary()
             write_json(stage / "summary.json", summary)
+            build_correlation_page(stage)
     for tag, c in comparisons.items():
-        console.print(f"  {tag}: lag {c.lag:.4f} s; " + "; ".join(
-            f"{n} R2 {m['r2']:.3f} NRMS {m['nrms']:.3f}" for n, m in c.metrics.items()),
-            highlight=False)
+        console.print(f"  {tag}: lag {c.lag:.4f} s (log time = model time + lag), window "
+                      f"{c.window[0]:.3f}-{c.window[1]:.3f} s", highlight=False)
+        for n in c.metrics:
+            console.print(f"    {n}: {metric_text(display_metrics(c, n))}", highlight=False)
     if cal is not None:
         for n, v in cal.summary()["parameters"].items():
             console.print(f"  {n}: {v['nominal']:.6g} -> {v['fitted']:.6g} {v['units']} "

@@ -12,6 +12,7 @@ import typer
 
 from ..errors import InputError
 from ..io.vehicle_folder import load_vehicle
+from ..report.correlation_page import build_correlation_page
 from ..report.interactive import build_report
 from ._common import console, user_errors
 
@@ -20,7 +21,7 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def report(
         folder: Path = typer.Argument(..., help="an output folder of study, modal, twist, "
-                                      "bump, turn, loads or strength"),
+                                      "bump, turn, loads, strength or correlate"),
         vehicle: Optional[Path] = typer.Option(None, "--vehicle", help="vehicle folder whose "
                                                "geometry the folder's results are drawn on "
                                                "(writes geometry.json; needed once for a "
@@ -41,7 +42,10 @@ def register(app: typer.Typer) -> None:
                 chosen = variant or (_variant(summary) if summary.exists() else "base")
                 model = load_vehicle(vehicle).with_variant(chosen)
             t0 = time.perf_counter()
-            page = build_report(folder, model)
+            if (folder / "overlays.json").exists():       # a correlate folder
+                page = build_correlation_page(folder)
+            else:
+                page = build_report(folder, model)
             console.print(f"  {page} ({page.stat().st_size / 1e6:.1f} MB, "
                           f"{time.perf_counter() - t0:.2f} s)", highlight=False)
 

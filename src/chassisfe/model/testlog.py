@@ -19,6 +19,12 @@ QUANTITIES = {
     "twist_load": ("N", "static twist rig's load cell: Fz on each front wheel centre (LF +z, "
                         "RF -z, Table 4.1)"),
 }
+#: quantity -> (the unit results are shown in, its factor from SI): strains in microstrain,
+#: travel in mm, rates in deg/s, accelerations in g, speeds in km/h (as the loggers show them)
+DISPLAY = {"spring_dl": ("mm", 1e3), "rack_travel": ("mm", 1e3), "wheel_speed": ("km/h", 3.6),
+           "speed": ("km/h", 3.6), "acceleration": ("g", 1 / 9.80665),
+           "angular_rate": ("deg/s", 57.29577951308232), "strain": ("µε", 1e6),
+           "twist_load": ("N", 1.0)}
 #: quantities a fit and the alignment use by default (the others are inputs or steady)
 DYNAMIC = ("spring_dl", "acceleration", "angular_rate", "strain")
 #: the tests a log can record and the correlation recreates (analyses/recreations.py)
