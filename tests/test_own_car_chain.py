@@ -191,26 +191,71 @@ def test_every_load_case_balances_the_chassis(chain):
     assembly.loads.balance, to 1e-6 of the largest pickup load; every off-frame pickup is
     in every case under its own name, and carries load."""
     vehicle, cases, chassis = _cases(chain)
+    off = {n for c in vehicle.suspension.corners for n in c.off_frame_points()}
+    for case in cases:
+        assert off <= set(case.loads), case.name
+        loaded = [n for n in off if np.linalg.norm(case.loads[n][:3]) > 1.0]
+        assert len(loaded) >= len(off) // 2, (case.name, sorted(off - set(loaded)))
+    worst = _check_balance(chain, vehicle, cases, chassis)
+    print(f"\n{chain.name}: {len(cases)} cases, worst residual by hand {worst[0]:.1e} (force), "
+          f"{worst[1]:.1e} (moment), by the code {worst[2]:.1e} of the largest pickup load")
+
+
+def _check_balance(chain, vehicle, cases, chassis, hand_moment=BALANCE_TOLERANCE
+                   ) -> list[float]:
+    """The hand and the code's balance of every case (the tests below), to 1e-6 of the
+    largest pickup load (the moment by hand to ``hand_moment``); the worst shares."""
     m_c, centre, inertia = tube_inertia(vehicle)
     assert np.isclose(m_c, chassis.structural_mass(), rtol=1e-9)
     assert np.allclose(centre, chassis.centre_of_mass(), atol=1e-9)
-    off = {n for c in vehicle.suspension.corners for n in c.off_frame_points()}
     size = float(np.ptp(chassis.xyz, axis=0).max())
     worst = [0.0, 0.0, 0.0]
     for case in cases:
-        assert off <= set(case.loads), case.name
         force, moment, largest = case_residuals(
             case, lambda n: chassis.xyz[chassis.node(n)], m_c, centre, inertia)
         shares = (np.linalg.norm(force) / largest, np.linalg.norm(moment) / (largest * size))
-        assert max(shares) < BALANCE_TOLERANCE, (case.name, shares)
+        assert shares[0] < BALANCE_TOLERANCE and shares[1] < hand_moment, (case.name, shares)
         code = balance(chassis, case, centre)
         assert code.holds(), (case.name, code.describe())
         worst = [max(worst[0], shares[0]), max(worst[1], shares[1]),
                  max(worst[2], code.force_share, code.moment_share)]
-        loaded = [n for n in off if np.linalg.norm(case.loads[n][:3]) > 1.0]
-        assert len(loaded) >= len(off) // 2, (case.name, sorted(off - set(loaded)))
-    print(f"\n{chain.name}: {len(cases)} cases, worst residual by hand {worst[0]:.1e} (force), "
-          f"{worst[1]:.1e} (moment), by the code {worst[2]:.1e} of the largest pickup load")
+    return worst
+
+
+@slow
+def test_distilled_bump_cases_balance_and_strength_reads_them(chain):
+    """``loads --manoeuvres bump`` (a short one: 0.3 s ramp, 2-node beams x 2 per member, 6
+    modes): the distilled instants, with the chassis's angular velocity and accelerations of
+    up to 80 rad/s^2, balance as the quasi-static cases, no nodal moment exceeds what the
+    largest force could make across the frame (with 1 element per member the rack's two
+    redundant mounts took +-7.8e11 N m on examples/pushrod_arb, balanced, and strength gave
+    RF 7e-11), and ``strength --loads`` reads the file. The
+    moment by hand to 1e-4 only: it is all the slender rods' I alpha against the FE's
+    consistent mass (measured 6e-5 at 81 rad/s^2 on deck_table; the loads balance the FE
+    chassis's own inertia, which strength relieves, to 5e-9: the code's balance, 1e-6)."""
+    out = chain.out / "loads-bump"
+    run_cli(["loads", str(chain.folder), "--manoeuvres", "bump", "--set", "ramp_time=0.3",
+             "--set", "hold_time=0.2", "--set", "after=0.2", "--mbd-elements", "2",
+             "--modes", "6", "--workers", "1", "--out", str(out)])
+    vehicle = load_vehicle(chain.folder)
+    cases = load_loadcases(out / "loadcases.yaml", vehicle.chassis_node_names())
+    distilled = [c for c in cases if c.source.get("kind") != "quasi-static"]
+    assert distilled and any(np.any(c.angular_velocity) for c in distilled)
+    chassis = build_chassis(vehicle).model
+    worst = _check_balance(chain, vehicle, distilled, chassis, 1e-4)
+    size = float(np.ptp(chassis.xyz, axis=0).max())
+    for c in distilled:
+        force = max(np.linalg.norm(np.asarray(v)[:3]) for v in c.loads.values())
+        moment = max(np.linalg.norm(np.asarray(v)[3:]) for v in c.loads.values())
+        assert moment < force * size, (c.name, moment, force)
+    run_cli(["strength", str(chain.folder), "--loads", str(out / "loadcases.yaml"), "--out",
+             str(chain.out / "strength-bump")])
+    s = json.loads((chain.out / "strength-bump" / "summary.json").read_text())
+    largest = max(np.linalg.norm(np.asarray(v)[:3]) for c in distilled for v in c.loads.values())
+    print(f"\n{chain.name}: {len(distilled)} bump instants, worst residual by hand "
+          f"{worst[0]:.1e} (force), {worst[1]:.1e} (moment), by the code {worst[2]:.1e}; "
+          f"largest pickup load {largest:.0f} N, minimum RF {s['minimum_reserve_factor']:.3f} "
+          f"({s['critical_member']}, {s['critical_case']})")
 
 
 @slow
