@@ -77,7 +77,10 @@ def test_every_unit_of_the_exports_is_read():
     assert aim["GPS Nsat"].values[0] == 11
     for unit, si in [("us", 1e-6), ("ms", 1e-3), ("psi", 6894.757293168), ("lbf", 4.448221615),
                      ("kph", 1 / 3.6), ("mph", 0.44704), ("°/s", math.pi / 180), ("µε", 1e-6),
-                     ("ue", 1e-6), ("mV/V", 1e-3), ("in", 0.0254), ("m/s/s", 1.0)]:
+                     ("ue", 1e-6), ("mV/V", 1e-3), ("in", 0.0254), ("m/s/s", 1.0),
+                     # in capitals as some exports write them: not pint's megamolar for MM
+                     ("MM", 1e-3), ("KM/H", 1 / 3.6), ("KPA", 1e3), ("LA", 1.0), ("N", 1.0),
+                     ("MPa", 1e6), ("deg C", 274.15)]:
         assert to_si([1.0], unit)[0][0] == pytest.approx(si), unit
 
 

@@ -21,15 +21,17 @@ def length_factor(units: str, file: str | None = None, field: str = "units") -> 
 #
 # Units are read by pint (pinned in pyproject.toml), after the spellings loggers use that pint
 # would read otherwise or not at all: MoTeC and AiM write "C" for degrees Celsius (pint:
-# coulomb), "G"/"g" for the standard gravity (pint: gauss, gram), "#" for a count, "lambda"
-# for an air-fuel ratio (pint: a microlitre), "Nm" for newton metres (pint: nanometre... of
-# "number"), "ue" for microstrain (pint: a micro elementary charge).
+# coulomb), "G"/"g" for the standard gravity (pint: gauss, gram), "#" for a count, "lambda" or
+# "LA" for an air-fuel ratio (pint: a microlitre), "Nm" for newton metres (pint: a "number
+# metre"), "ue" for microstrain (pint: a micro elementary charge); a unit in capitals (MM,
+# KM/H, KPA) is read in lower case.
 
 #: logger spelling (lower case, spaces removed) -> what pint reads
 LOGGER_SPELLINGS = {
     "": "dimensionless", "1": "dimensionless", "-": "dimensionless", "#": "dimensionless",
     "count": "dimensionless", "counts": "dimensionless", "raw": "dimensionless",
     "ratio": "dimensionless", "lambda": "dimensionless", "λ": "dimensionless",
+    "la": "dimensionless",
     "afr": "dimensionless", "bit": "dimensionless", "gear": "dimensionless",
     "c": "degC", "°c": "degC", "degc": "degC", "degc.": "degC", "ºc": "degC", "deg.c": "degC",
     "f": "degF", "°f": "degF", "degf": "degF", "k": "kelvin",
@@ -47,6 +49,7 @@ LOGGER_SPELLINGS = {
     "mv/v": "millivolt/volt", "v/v": "volt/volt", "rpm": "revolutions_per_minute",
     "m/s/s": "m/s**2", "m/s2": "m/s**2", "m/s^2": "m/s**2", "m/s²": "m/s**2",
     "psig": "psi", "psia": "psi", "lbf": "force_pound", "lb": "force_pound", "kgf": "kgf",
+    "kpa": "kPa", "mpa": "MPa", "gpa": "GPa", "hpa": "hPa", "mbar": "mbar", "kn": "kN",
 }
 #: what the SI value of each kind of quantity is written in (a dimensionality -> unit)
 _SI_OF = ("m", "s", "m/s", "m/s**2", "radian/s", "N", "Pa", "N*m", "V", "A", "W", "kg",
@@ -76,12 +79,18 @@ def parse_unit(spelling: str):
     if len(s) >= 2 and s[0] + s[-1] in ("()", "[]"):
         s = s[1:-1].strip()
     key = s.lower().replace(" ", "")
-    text = LOGGER_SPELLINGS.get(key, s.replace("²", "**2").replace("³", "**3"))
-    try:
-        unit = ureg.parse_units(text)
-    except Exception:
-        raise UnitError(f"unknown unit {spelling!r}") from None
-    return unit
+    if key in LOGGER_SPELLINGS:
+        return ureg.parse_units(LOGGER_SPELLINGS[key])
+    text = s.replace("²", "**2").replace("³", "**3")
+    # an export in capitals (MM, KM/H, KPA) means the lower-case unit, not pint's prefixes
+    # (MM is not a megamolar); a capital's own unit stays (N, V, K, Pa, MPa)
+    tries = [text.lower(), text] if len(text) > 1 and text.isupper() else [text, text.lower()]
+    for t in tries:
+        try:
+            return ureg.parse_units(t)
+        except Exception:
+            continue
+    raise UnitError(f"unknown unit {spelling!r}")
 
 
 def is_voltage_ratio(spelling: str) -> bool:
