@@ -227,3 +227,24 @@ def test_motec_writer_round_trip(tmp_path):
     assert lg.format == "motec" and np.allclose(lg.time, t, rtol=0, atol=1e-12)
     assert np.allclose(lg.channels["Damper Pos FL"].values, 1e-3 * x, rtol=1e-12)
     assert np.allclose(lg.channels["Ground Speed"].values, 10.0, rtol=1e-12)
+
+
+def test_metrics_mean_something():
+    """R^2 and NRMSE only where the signal varies (a constant speed with its noise: none); the
+    peak error between extremes of the same sign (a gauge swinging +-178 ue either way)."""
+    rate, rng = 500.0, np.random.default_rng(0)
+    t = np.arange(0, 1, 1 / rate)
+    speed = 10.0 + rng.normal(0, 0.05, len(t))            # raw, its own noise
+    class Map:
+        pass
+    cm = Map()
+    cm.rate, cm.cutoff, cm.order = rate, 40.0, 4
+    m = process(Series("v", "v", "m/s", t, speed), cm).values
+    noise = 0.05 * math.sqrt(2 * 40.0 / rate)
+    k = metrics(m, np.full_like(m, 10.0), rate, noise)
+    assert not k["varies"] and math.isnan(k["r2"]) and math.isnan(k["nrms"])
+    assert abs(k["mean_error"]) < 0.01 and k["rms_error"] < 0.05
+    g = 178e-6 * np.sin(2 * np.pi * 2 * t)
+    k = metrics(g, -g[::-1] * 1.02, rate, 1e-6)               # the same swing, in antiphase
+    assert k["varies"] and k["peak_kind"] == "max"
+    assert k["peak_error"] == pytest.approx(0.02 * g.max(), rel=1e-9)   # not -356 ue
