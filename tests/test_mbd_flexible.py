@@ -201,7 +201,8 @@ def test_gravity_drop_settles_on_fe_static_deflection():
 
     fe_model = fe_with_springs(box_model(), BOX_CORNERS, k_xyz)
     M = fe_model.mass(lumped=True)
-    u_fe = solve_static(fe_model.stiffness(), M @ np.tile([0, 0, 9.81, 0, 0, 0], model.n_nodes))
+    u_fe = solve_static(fe_model.stiffness(), M @ np.tile([0, 0, GRAVITY_SAE[2], 0, 0, 0],
+                                                          model.n_nodes))
     u_fe = u_fe.reshape(-1, 6)[red.condensed.nodes, :3]
     assert u_fe[:, 2].mean() > 1e-3                              # sinks ~1.8 mm along +z (down)
     assert np.abs(u_mbd - u_fe).max() < 1e-4 * np.abs(u_fe).max()   # measured 1.6e-6

@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from chassisfe.units import STANDARD_GRAVITY
 from chassisfe.assembly import occupants as of
 from chassisfe.analyses import suspension_modal as sm
 from chassisfe.assembly.vehicle import build_vehicle_model
@@ -44,7 +45,7 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "fsae2012"
 COARSE = MeshOptions(order=1, elements_per_member=2)
 MESH = MeshOptions(order=1, elements_per_member=4)     # as tests/test_mbd_vehicle.py (iii)
-G = 9.81
+G = STANDARD_GRAVITY     # the multibody car's g (chassisfe.units)
 
 
 @pytest.fixture(scope="module")

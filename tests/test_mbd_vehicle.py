@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from chassisfe.units import STANDARD_GRAVITY
 from chassisfe.analyses import suspension_modal as sm
 from chassisfe.analyses.kinematics import motion_ratio
 from chassisfe.assembly.vehicle import build_vehicle_model
@@ -208,7 +209,7 @@ def settled(vehicle):
 def test_gravity_settle_matches_eqs_6_2_6_3(settled):
     vm, r = settled
     loads = r.vertical_load()
-    assert sum(loads.values()) == pytest.approx(vm.total_mass * 9.81, rel=1e-9)
+    assert sum(loads.values()) == pytest.approx(vm.total_mass * STANDARD_GRAVITY, rel=1e-9)
     for corner, err in r.relative_error().items():
         assert abs(err) < 0.005, (corner, loads[corner], r.expected_z[corner])
     assert loads["LF"] == pytest.approx(loads["RF"], rel=1e-9)
@@ -221,7 +222,7 @@ def test_pickup_loads_balance_the_chassis_weight_at_rest(settled):
     forces = pickup_forces_now(vm)
     assert set(forces) == set(vm.layout.chassis_nodes)
     total = sum(forces.values())
-    weight = vm.chassis_mass * 9.81
+    weight = vm.chassis_mass * STANDARD_GRAVITY
     assert np.allclose(total, [0.0, 0.0, -weight], atol=1e-9 * weight)
     for left, right in (("FUCAF1", "FUCAF2"), ("RLCAF1", "RLCAF2")):
         assert np.allclose(forces[left] * [1, -1, 1], forces[right], atol=1e-6 * weight)

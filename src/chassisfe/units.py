@@ -6,6 +6,10 @@ from .errors import InputError
 
 INCH = 0.0254
 LENGTH = {"m": 1.0, "mm": 1e-3, "in": INCH}
+#: m/s^2, the standard acceleration of gravity (the "g" of 1.5 g, CGPM 1901): the one value of g
+#: in the package (the thesis's 9810 mm/s^2 differs by 0.035 %)
+STANDARD_GRAVITY = 9.80665
+GRAVITY_SAE = (0.0, 0.0, STANDARD_GRAVITY)     # m/s^2, gravity in SAE axes (z down)
 
 
 def length_factor(units: str, file: str | None = None, field: str = "units") -> float:

@@ -42,10 +42,11 @@ import numpy as np
 from ..errors import InputError
 from ..model.testlog import DISPLAY, ChannelMap, ChannelSpec, Log
 from ..model.vehicle import Vehicle
+from ..units import GRAVITY_SAE
 from .signals import Series, estimate_lag, metrics, noise_level, process
 
 log = logging.getLogger(__name__)
-G_SAE = np.array([0.0, 0.0, 9.80665])         # gravity in SAE global axes (z down)
+G_SAE = np.array(GRAVITY_SAE)                 # gravity in SAE global axes (z down)
 AXIS = {"x": 0, "y": 1, "z": 2}
 #: a run on the log's own clock is compared this many 1 / cutoff in from the log's ends, where
 #: filtfilt's odd-extension padding pins the filtered signal to the end samples (measured on

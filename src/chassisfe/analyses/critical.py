@@ -24,10 +24,11 @@ from ..mbd.tyre_force import SpeedController
 from ..mbd.tyres import SlipTyre
 from ..mbd.wheels import MAX_YAW
 from ..model.vehicle import Vehicle
+from ..units import STANDARD_GRAVITY
 from .manoeuvre import ManoeuvreOptions, ManoeuvreResult, _check_positive, simulate
 from .turn import TurnOptions, steer_table, steering_input
 
-G = 9.80665
+G = STANDARD_GRAVITY
 #: the speed controller in a turn near the limit: the slip angles' drag (m a_y sin alpha, a
 #: third of the weight's worth at 0.9 g) needs a quicker integral than the straight ramp
 TURN_SPEED = SpeedController(tau=0.2, integral_time=0.3)

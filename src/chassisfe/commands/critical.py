@@ -16,10 +16,11 @@ from ..io.vehicle_folder import load_vehicle
 from ..report.critical_plots import plot_critical
 from ..report.datasets import save
 from ..report.summary import write_json
+from ..units import STANDARD_GRAVITY
 from ._common import command_line, console, exit_code, option_errors, say, step, user_errors
 from .bump import _run_with_progress
 
-G = 9.80665
+G = STANDARD_GRAVITY
 #: option fields and the options that set them
 OPTION_NAMES = {"ramp_time": "--ramp", "hold_time": "--hold", "n_modes": "--modes",
                 "decel": "--decel-g", "max_torque": "--max-torque"}

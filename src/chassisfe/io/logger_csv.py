@@ -42,11 +42,11 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.testlog import Log, LoggedChannel
-from ..units import UnitError, is_voltage_ratio, parse_unit, to_si, to_unit
+from ..units import STANDARD_GRAVITY, UnitError, is_voltage_ratio, parse_unit, to_si, to_unit
 from .delimited import Table, read_table
 from .yaml_doc import read_input
 
-G = 9.80665
+G = STANDARD_GRAVITY
 TIME_NAMES = ("time", "t", "time_s", "elapsed time", "zeit", "temps", "tiempo")
 _CLOCK = re.compile(r"^\d{1,2}:\d{2}")
 _BRACKET = re.compile(r"^(.*?)\s*[\[(]([^\])]*)[\])]\s*$")

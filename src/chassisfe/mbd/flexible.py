@@ -25,11 +25,10 @@ import scipy.sparse as sp
 
 from ..fe.dofs import DOFS_PER_NODE
 from ..fe.model import FEModel
+from ..units import GRAVITY_SAE  # m/s^2, z down (the thesis used 9810 mm/s^2)
 from .condensed import CondensedModel, condense_rotations
 from .modes import ModeBasis, craig_bampton_modes, free_free_modes
 from .ffrf_terms import FFRFInertia
-
-GRAVITY_SAE = (0.0, 0.0, 9.81)   # m/s^2, z down (SAE J670); the thesis used 9810 mm/s^2
 
 
 @dataclass(frozen=True)

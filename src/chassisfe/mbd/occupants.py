@@ -47,6 +47,7 @@ from ..errors import InputError
 from ..fe.connectors import relative_coefficients
 from ..fe.solvers import solve_static
 from ..model.occupants import Occupant, Occupants
+from ..units import GRAVITY_SAE
 from .connectors import RigidMount
 from .eigen import linearised_frequencies
 
@@ -103,7 +104,7 @@ def coupling_centre(occupant: Occupant, xyz: np.ndarray) -> np.ndarray:
 
 
 def add_occupant(mbs, occupant: Occupant, chassis, xyz: dict[str, np.ndarray],
-                 gravity=(0.0, 0.0, 9.81)) -> OccupantBody:
+                 gravity=GRAVITY_SAE) -> OccupantBody:
     """Add ``occupant`` to ``mbs`` on the ``chassis`` mount (module docstring); ``xyz`` maps
     its attachment nodes to their positions (m)."""
     import exudyn.itemInterface as eii
@@ -135,7 +136,7 @@ def add_occupant(mbs, occupant: Occupant, chassis, xyz: dict[str, np.ndarray],
 
 
 def add_occupants(mbs, occupants: Occupants, chassis, xyz: dict[str, np.ndarray],
-                  gravity=(0.0, 0.0, 9.81)) -> dict[str, OccupantBody]:
+                  gravity=GRAVITY_SAE) -> dict[str, OccupantBody]:
     """Every occupant on the chassis mount, by name."""
     return {o.name: add_occupant(mbs, o, chassis, xyz, gravity) for o in occupants}
 

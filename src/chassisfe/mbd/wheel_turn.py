@@ -48,6 +48,7 @@ import xarray as xr
 from typing import Literal
 
 from ..model.tyre import magic_formula
+from ..units import STANDARD_GRAVITY
 from .drivers import SteeringGains, YawRateSteering
 from .manoeuvre import Event, Phase, RunRecord, SolverSettings, Variable
 from .on_wheels import ROLLING, contact_variables, prepare_wheels, straight_phases
@@ -57,7 +58,7 @@ from .turn_steady import saturation, steady_motion, switch_contact
 from .tyres import TyreModel
 from .vehicle import VehicleMBD
 
-G = 9.80665
+G = STANDARD_GRAVITY
 Steering = Literal["fixed", "yaw-rate"]
 STEERING = ("fixed", "yaw-rate")
 #: friction use of the Magic Formula tyre counted as its limit (of its peaks at the load)

@@ -19,7 +19,7 @@ from typing import Mapping
 
 import numpy as np
 
-GRAVITY_SAE = (0.0, 0.0, 9.80665)     # m/s^2, z down
+from ..units import GRAVITY_SAE, STANDARD_GRAVITY
 
 
 @dataclass(frozen=True)
@@ -63,7 +63,7 @@ class AccelerationState:
         return (self.ax, self.ay, GRAVITY_SAE[2] * (1.0 - self.nz))
 
 
-G = GRAVITY_SAE[2]
+G = STANDARD_GRAVITY
 #: The common set of design states ("3 g bump, 2 g braking, 1.5 g cornering"), each alone, and
 #: the combinations a team checks (braking while turning, and a bump while turning).
 STANDARD_STATES = (

@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..units import STANDARD_GRAVITY
+
 #: quantity -> (SI unit, what the model compares it with)
 QUANTITIES = {
     "spring_dl": ("m", "damper potentiometer: spring length change at a corner (extension +)"),
@@ -22,7 +24,7 @@ QUANTITIES = {
 #: quantity -> (the unit results are shown in, its factor from SI): strains in microstrain,
 #: travel in mm, rates in deg/s, accelerations in g, speeds in km/h (as the loggers show them)
 DISPLAY = {"spring_dl": ("mm", 1e3), "rack_travel": ("mm", 1e3), "wheel_speed": ("km/h", 3.6),
-           "speed": ("km/h", 3.6), "acceleration": ("g", 1 / 9.80665),
+           "speed": ("km/h", 3.6), "acceleration": ("g", 1 / STANDARD_GRAVITY),
            "angular_rate": ("deg/s", 57.29577951308232), "strain": ("µε", 1e6),
            "twist_load": ("N", 1.0)}
 #: quantities a fit and the alignment use by default (the others are inputs or steady)

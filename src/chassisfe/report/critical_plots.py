@@ -11,6 +11,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
+from ..units import STANDARD_GRAVITY
+
 MARKS = ("switch_to_wheels_s", "hold_end_s", "brake_start_s", "launch_start_s",
          "turn_start_s", "steady_start_s")
 
@@ -42,7 +44,7 @@ def plot_critical(ds: xr.Dataset, out, name: str = "", prefix: str = "critical")
         axs[0].plot(t, ds["target_speed"].values, "--", label="target")
     axs[0].set_ylabel("m/s")
     axs[0].legend()
-    g = 9.80665
+    g = STANDARD_GRAVITY
     axs[1].plot(t, ds["accel_long"].values / g, label="longitudinal")
     axs[1].plot(t, ds["accel_lat"].values / g, label="lateral (+ right)")
     axs[1].set_ylabel("g")
