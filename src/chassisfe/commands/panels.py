@@ -12,12 +12,10 @@ from pathlib import Path
 import numpy as np
 import typer
 
-from ..analyses.panel_study import (DEFAULT_CORES_MM, DEFAULT_LAYUPS, EDGES, PlateOptions,
-                                    run_cores, run_layups)
+from ..analyses.panel_options import DEFAULT_CORES_MM, DEFAULT_LAYUPS, EDGES, PlateOptions
 from ..errors import InputError
 from ..io.outdir import staged_output
 from ..model.layup import DEFAULT_CORE_MATERIAL, DEFAULT_PLY_MATERIAL, DEFAULT_PLY_THICKNESS
-from ..report.panels import write_cores, write_layups
 from ..report.summary import write_json
 from ._common import bounded, command_line, say, step, user_errors
 
@@ -53,6 +51,9 @@ def panel_study(
     out: Path = typer.Option(..., "--out", help="output folder"),
 ) -> None:
     """Thesis Figs. 2.2-2.3: panel frequencies for several layups and core thicknesses."""
+    from ..analyses.panel_study import run_cores, run_layups
+    from ..report.panels import write_cores, write_layups
+
     with user_errors():
         bounded(modes, "--modes", 1, 100)
         options = PlateOptions(length_mm * MM, width_mm * MM, element_size_mm * MM, edges,
