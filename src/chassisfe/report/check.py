@@ -6,12 +6,12 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from ..model.layouts import ARM_BALL, ROCKER, UPRIGHT
 from ..model.suspension import HARDPOINTS, Corner, Suspension
 from ..model.vehicle import Vehicle
+from .mpl import plt
 from .stations_view import draw_stations
 from .vtk import write_frame_vtk
 

@@ -11,11 +11,11 @@ import json
 import math
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from ..io.logger_csv import si
 from ..model.testlog import DISPLAY
+from .mpl import plt
 
 #: the columns of metrics.csv (values in the channel's display unit; NRMSE and R^2 blank
 #: where the signal does not vary)

@@ -8,14 +8,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..analyses.coupons import (CHORD_D3039, CHORD_D3518, CouponResult, _at,  # noqa: E402
-                                _to_peak, shear_curve)
+from ..analyses.coupons import (CHORD_D3039, CHORD_D3518, CouponResult, _at, _to_peak,
+                                shear_curve)
+from .mpl import plt
 
 TITLES = {"tension_0": "0 deg tension (ASTM D3039): E1, nu12, Xt",
           "tension_90": "90 deg tension (ASTM D3039): E2, Yt",

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
 from ..units import STANDARD_GRAVITY
+from .mpl import plt
 
 MARKS = ("switch_to_wheels_s", "hold_end_s", "brake_start_s", "launch_start_s",
          "turn_start_s", "steady_start_s")

@@ -12,11 +12,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from ..analyses.kinematics import KinematicsTable
 from ..analyses.steering import SteeringTable
+from .mpl import plt
 from .summary import write_json
 from .tables import write_csv
 

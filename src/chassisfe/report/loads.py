@@ -11,10 +11,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from ..io.loadcases_file import loadcases_text
+from .mpl import plt
 from .summary import write_json
 from .tables import markdown, write_csv
 

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
+
+from .mpl import plt
 
 
 def _many(ax, n: int) -> None:

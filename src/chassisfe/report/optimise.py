@@ -11,12 +11,12 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 import yaml
 
 from ..analyses.optimise import panel_layups, resize_entries
 from ..units import INCH
+from .mpl import plt
 from .summary import write_json
 from .tables import markdown, write_csv
 

@@ -18,13 +18,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import colormaps
 from matplotlib.colors import Normalize
 from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
 from ..analyses.strength_rows import stiffness_line
+from .mpl import plt
 from .summary import write_json
 from .tables import markdown, write_csv
 from .vtk import write_frame_vtk, write_shell_vtk

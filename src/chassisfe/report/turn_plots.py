@@ -6,9 +6,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
+
+from .mpl import plt
 
 
 def plot_turn(ds: xr.Dataset, out, name: str = "") -> list:
