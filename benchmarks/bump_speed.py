@@ -12,10 +12,16 @@ the manoeuvre), the process CPU time of the dynamic part and simulated / CPU (th
 factor on a core of its own: on a shared machine wall time measures the load), and a
 per-phase breakdown.
 
+The first case is ``chassisfe bump EXAMPLE`` at the CLI's defaults (BumpOptions(): 3-node
+beams x 4 per member, the mode rule, exudyn's fast module, driver and engine aboard); its peer
+in the same run is the same car on exudyn's default module (``exudynCPP``), then 20 and 40
+fixed-interface modes.
+
     python benchmarks/bump_speed.py             # full manoeuvre: fast and default module,
-                                                # 8 / 20 / 40 fixed-interface modes
-    python benchmarks/bump_speed.py --quick     # a 1.5 s ramp instead of 9.5 s ramp + hold
-    python benchmarks/bump_speed.py --json out.json
+                                                # the rule's / 20 / 40 fixed-interface modes
+    python benchmarks/bump_speed.py --quick     # a 1.5 s ramp + hold instead of 9.5 s
+    python benchmarks/bump_speed.py --json out.json   # default: benchmarks/results/
+                                                # bump_speed[_quick][_first][_cache].json
     python benchmarks/bump_speed.py --quick --first --baseline /tmp/old/src  # old vs new
     python benchmarks/bump_speed.py --quick --first --cache   # build: no cache, miss, hit
 
@@ -36,6 +42,7 @@ Cases with ``modes`` None use the rule of ``mbd/vehicle.py`` (modes below 1 / (k
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import subprocess
@@ -44,6 +51,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from conditions import Run, json_path, parser
 from phase_timing import cpu_of_phases
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
@@ -128,23 +136,36 @@ def _print(rows: list[dict]) -> None:
               f"{ph['steps'] / max(ph['wall_s'], 1e-9):7.0f} steps/s")
 
 
-def main(argv: list[str]) -> None:
-    if "--child" in argv:
-        print(json.dumps(child(json.loads(argv[argv.index("--child") + 1]))))
+def main(argv: list[str] | None = None) -> None:
+    ap = parser(__doc__, "bump_speed")
+    ap.add_argument("--child", metavar="SPEC", help=argparse.SUPPRESS)   # one case, as JSON
+    ap.add_argument("--quick", action="store_true",
+                    help="a 1.0 s ramp and 0.5 s hold instead of the CLI's 5 s + 4.5 s")
+    ap.add_argument("--first", action="store_true",
+                    help="only the first case (the CLI's defaults: fast module, the mode rule)")
+    ap.add_argument("--repeat", type=int, default=1, metavar="N",
+                    help="run each case N times, keep the fastest (default 1)")
+    ap.add_argument("--baseline", metavar="SRC", help="the first case also from the package "
+                    "in SRC (an older source tree), just before the new one")
+    ap.add_argument("--cache", action="store_true", help="the first case's model build "
+                    "without the cache, on a miss and on a hit (a new, empty cache folder)")
+    args = ap.parse_args(argv)
+    if args.child is not None:
+        print(json.dumps(child(json.loads(args.child))))
         return
-    quick = "--quick" in argv
     cases = [dict(fast=True, modes=None), dict(fast=False, modes=None),
              dict(fast=True, modes=20), dict(fast=True, modes=40)]
-    if "--first" in argv:                          # only the first case (with --baseline)
+    if args.first:                                 # only the first case (with --baseline)
         cases = cases[:1]
-    repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 1
-    la = os.getloadavg()
-    print(f"load average {la[0]:.2f} {la[1]:.2f} {la[2]:.2f} (1, 5, 15 min)", flush=True)
+    out_path = json_path(args, "bump_speed", "quick" if args.quick else "",
+                         "first" if args.first else "", "baseline" if args.baseline else "",
+                         "cache" if args.cache else "")
+    run = Run("bump_speed")
+    repeat, baseline = args.repeat, args.baseline
     rows = []
-    baseline = argv[argv.index("--baseline") + 1] if "--baseline" in argv else None
     old_rows = []
     for spec in cases:
-        spec["quick"] = quick
+        spec["quick"] = args.quick
         if baseline and spec is cases[0]:          # old and new interleaved, same minute
             old_rows.append(_fastest(spec, repeat, baseline))
         rows.append(_fastest(spec, repeat))
@@ -152,8 +173,15 @@ def main(argv: list[str]) -> None:
         print(f"  done: {r['module']}, {r['chassis_modes']} modes, {r['dynamic_s']:.1f} s "
               f"dynamic, real-time factor {r['rtf_dynamic']:.2f}", flush=True)
     la = os.getloadavg()
-    print(f"load average {la[0]:.2f} {la[1]:.2f} {la[2]:.2f} (after)")
+    print(f"load average {la[0]:.2f} {la[1]:.2f} {la[2]:.2f} (after the cases)")
     _print(rows)
+    if len(rows) > 1:                              # the peer: exudyn's default module
+        a, b = rows[0], rows[1]
+        print(f"\nfast module against the default module, same run: dynamic "
+              f"{b['dynamic_s']:.2f} -> {a['dynamic_s']:.2f} s "
+              f"(x{b['dynamic_s'] / a['dynamic_s']:.2f})"
+              f", CPU {b['cpu_dynamic_s']:.2f} -> {a['cpu_dynamic_s']:.2f} s "
+              f"(x{b['cpu_dynamic_s'] / a['cpu_dynamic_s']:.2f})")
     if baseline:
         old, new = old_rows[0], rows[0]
         print(f"\nbaseline {baseline} against this tree (first case, fastest of {repeat}):")
@@ -171,21 +199,22 @@ def main(argv: list[str]) -> None:
               f"{new['peak_pickup_n']:.1f} N; the pickup that moved most: {name} "
               f"{diff * 100:+.3f} %")
         rows.append({**old, "baseline": baseline})
-    if "--cache" in argv:
+    if args.cache:
         with tempfile.TemporaryDirectory() as folder:
             env = {"CHASSISFE_CACHE_DIR": folder}
             runs = {"no cache": _run(dict(cases[0]), env_extra={**env, "CHASSISFE_CACHE": "0"}),
                     "miss": _run(dict(cases[0]), env_extra=env),
                     "hit": _run(dict(cases[0]), env_extra=env)}
+            sizes = [f.stat().st_size for f in Path(folder).rglob("*") if f.is_file()]
         print(f"\nmodel build ({runs['hit']['chassis_modes']} chassis modes): "
               + ", ".join(f"{k} {r['build_s']:.2f} s" for k, r in runs.items())
               + f"; peak pickup load miss/hit {runs['miss']['peak_pickup_n']:.3f} / "
-              f"{runs['hit']['peak_pickup_n']:.3f} N")
+              f"{runs['hit']['peak_pickup_n']:.3f} N; cache {len(sizes)} file(s), "
+              f"{sum(sizes) / 1e6:.1f} MB")
         for k, r in runs.items():
-            rows.append({**r, "cache": k})
-    if "--json" in argv:
-        Path(argv[argv.index("--json") + 1]).write_text(json.dumps(rows, indent=2))
+            rows.append({**r, "cache": k, "cache_files_mb": [s / 1e6 for s in sizes]})
+    run.write(out_path, rows)
 
 
 if __name__ == "__main__":
-    main(sys.argv)
+    main()

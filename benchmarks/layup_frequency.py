@@ -1,6 +1,7 @@
 """Does a tailored layup raise the torsion frequency by 20 Hz? (docs/optimisation.md)
 
     python benchmarks/layup_frequency.py [--json out.json] [--factors 1.0,1.2] [--layups-only]
+                        # default JSON: benchmarks/results/layup_frequency[_layups_only].json
 
 On the example's Semi-monocoque (``design_semimonocoque.yaml``, its quasi-static cases and
 the twist case): the hand-made car's first free-free torsion frequency, then the most the
@@ -12,23 +13,29 @@ measurement: it prints the table the docs quote, with the wall time and load ave
 
 from __future__ import annotations
 
-import json
 import os
-import sys
 import time
 from pathlib import Path
+
+from conditions import Run, json_path, parser
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 
 
-def main(argv: list[str]) -> None:
+def main(argv: list[str] | None = None) -> None:
+    ap = parser(__doc__, "layup_frequency")
+    ap.add_argument("--factors", default="1.0,1.2",
+                    help="mass caps as factors of the hand-made mass (default 1.0,1.2)")
+    ap.add_argument("--layups-only", action="store_true", help="only with the tubes fixed")
+    args = ap.parse_args(argv)
+    path = json_path(args, "layup_frequency", "layups_only" if args.layups_only else "")
+    run = Run("layup_frequency")
     from chassisfe.analyses import frequency_study, quasi_static
     from chassisfe.analyses.sizing import SizingModel
     from chassisfe.io.design_file import load_design
     from chassisfe.io.vehicle_folder import load_vehicle
 
-    factors = [float(f) for f in (argv[argv.index("--factors") + 1].split(",")
-                                  if "--factors" in argv else ["1.0", "1.2"])]
+    factors = [float(f) for f in args.factors.split(",")]
     vehicle = load_vehicle(EXAMPLE).with_variant("semimonocoque")
     design = load_design(EXAMPLE / "design_semimonocoque.yaml", vehicle.frame,
                          [p.name for p in vehicle.panels])
@@ -39,7 +46,7 @@ def main(argv: list[str]) -> None:
     rows = [{"design": "hand-made", "mass_cap_kg": None, "mass_kg": initial.mass,
              "torsion_hz": initial.frequency, "twist_nm_per_deg": initial.twist,
              "min_rf_tubes": initial.min_rf}]
-    kinds = (True,) if "--layups-only" in argv else (True, False)
+    kinds = (True,) if args.layups_only else (True, False)
     for fixed, factor in [(f, m) for m in factors for f in kinds]:
         for p in frequency_study.frequency_front(model, initial, design.targets.safety_factor,
                                                  [factor], tubes_fixed=fixed):
@@ -58,9 +65,8 @@ def main(argv: list[str]) -> None:
               f"{r['torsion_hz']:7.2f} Hz  {r['twist_nm_per_deg']:7.0f} N m/deg  "
               f"RF {r['min_rf_tubes']:.3f}")
     print(f"{out['seconds']:.0f} s, load average {out['load_average']:.1f}")
-    if "--json" in argv:
-        Path(argv[argv.index("--json") + 1]).write_text(json.dumps(out, indent=2) + "\n")
+    run.write(path, out)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()

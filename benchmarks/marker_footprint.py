@@ -11,7 +11,10 @@ pattern; printed is the relative difference of the two translation fields of the
 a whole quadratic element) and the current one (the nearest node in each direction: half an
 element). Smaller is closer to the nodal moment.
 
-    python benchmarks/marker_footprint.py
+    python benchmarks/marker_footprint.py [--json OUT]
+                        # default JSON: benchmarks/results/marker_footprint.json
+
+On the manoeuvres' default chassis mesh (3-node beams x 4 per member, as ``chassisfe bump``).
 """
 
 from __future__ import annotations
@@ -21,16 +24,9 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from conditions import Run, json_path, parser
 
-from chassisfe.assembly.vehicle import build_vehicle_model
-from chassisfe.fe.dofs import DOFS_PER_NODE as D
-from chassisfe.fe.mesh import MeshOptions
-from chassisfe.io.vehicle_folder import load_vehicle
-from chassisfe.mbd.bodies import suspension_layout
-from chassisfe.mbd import condense_rotations
-from chassisfe.mbd.flexible import ChassisReduction, mesh_graph
-from chassisfe.mbd.reduction import moment_patterns
-from chassisfe.mbd.vehicle import rotational_pickups
+D = 6                             # DOFs per node (chassisfe.fe.dofs.DOFS_PER_NODE)
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 
@@ -46,7 +42,22 @@ def element_adjacency(model, cm) -> sp.csr_matrix:
     return (A + A.T).astype(bool).tocsr()
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    args = parser(__doc__, "marker_footprint").parse_args(argv)
+    path = json_path(args, "marker_footprint")
+    from chassisfe.assembly.vehicle import build_vehicle_model
+    from chassisfe.fe.dofs import DOFS_PER_NODE
+    from chassisfe.fe.mesh import MeshOptions
+    from chassisfe.io.vehicle_folder import load_vehicle
+    from chassisfe.mbd import condense_rotations
+    from chassisfe.mbd.bodies import suspension_layout
+    from chassisfe.mbd.flexible import ChassisReduction, mesh_graph
+    from chassisfe.mbd.reduction import moment_patterns
+    from chassisfe.mbd.vehicle import rotational_pickups
+
+    assert DOFS_PER_NODE == D
+    run = Run("marker_footprint")
+    rows = []
     mesh = MeshOptions(order=2, elements_per_member=4)          # the manoeuvres' default
     fe = build_vehicle_model(load_vehicle(EXAMPLE), mesh=mesh, occupants=False)
     model = fe.bare_chassis.model
@@ -83,6 +94,9 @@ def main() -> None:
                 u_fe, u_marker = translations(nodal), translations(spread)
                 diff.append(np.linalg.norm(u_marker - u_fe) / np.linalg.norm(u_fe))
             print(f"{pickup:8s} {name:14s} {n:5d}   " + "  ".join(f"{d:6.3f}" for d in diff))
+            rows.append({"pickup": pickup, "footprint": name, "nodes": n,
+                         "difference_xyz": [float(d) for d in diff]})
+    run.write(path, rows)
 
 
 if __name__ == "__main__":

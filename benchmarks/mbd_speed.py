@@ -12,12 +12,14 @@ checks), which has to be chosen before exudyn is imported, so it runs in a child
     python benchmarks/mbd_speed.py              # all variants
     python benchmarks/mbd_speed.py --quick      # 0.1 s instead of 0.5 s
     python benchmarks/mbd_speed.py --repeat 1   # one run per case instead of best of 3
+    python benchmarks/mbd_speed.py --json OUT   # default: benchmarks/results/mbd_speed[_quick].json
 
 Not tried: ``ss.parallel.numberOfThreads = 2`` stalled on this machine.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import subprocess
@@ -26,13 +28,9 @@ import time
 from pathlib import Path
 
 import numpy as np
+from conditions import Run, json_path, parser
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-
-from frames import box_frame  # noqa: E402
-
-from chassisfe.fe.mesh import MeshOptions, frame_model  # noqa: E402
-from chassisfe.mbd import GRAVITY_SAE, add_flexible_chassis, reduce_chassis  # noqa: E402
 
 CORNERS = ["S00", "S01", "S20", "S21"]
 MORE = CORNERS + ["S02", "S03", "S22", "S23", "S10", "S11", "S12", "S13"]   # 12 markers
@@ -44,6 +42,8 @@ N_FIXED = 14          # 12 constraint + 14 fixed-interface + 6 inertia - 6 rigid
 def _build(flexible: bool, spring_nodes, reduction):
     import exudyn as exu
     import exudyn.itemInterface as eii
+
+    from chassisfe.mbd import GRAVITY_SAE, add_flexible_chassis
 
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
@@ -97,6 +97,10 @@ def measure(end_time: float, repeat: int = 3) -> list[dict]:
     """Best of ``repeat`` runs per case (the machine is shared; the minimum is the least
     disturbed measurement)."""
     import exudyn as exu
+    from frames import box_frame
+
+    from chassisfe.fe.mesh import MeshOptions, frame_model
+    from chassisfe.mbd import reduce_chassis
 
     model = frame_model(box_frame(), MeshOptions(order=1, elements_per_member=4))
     reduce_chassis(model, [[n] for n in CORNERS], n_modes=N_FIXED)   # warm-up (LAPACK imports)
@@ -148,24 +152,33 @@ def _print(rows: list[dict], peer: float, title: str) -> None:
               f"{r['steps_per_s'] / peer:9.2f} {r['z_mm']:18.6f}")
 
 
-def main(argv: list[str]) -> None:
-    end_time = 0.1 if "--quick" in argv else 0.5
-    repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 3
-    if "--child" in argv:           # run inside a child with EXUDYN_MODULE set; report JSON
-        print(json.dumps(measure(end_time, repeat)))
+def main(argv: list[str] | None = None) -> None:
+    ap = parser(__doc__, "mbd_speed")
+    ap.add_argument("--quick", action="store_true", help="0.1 s simulated instead of 0.5 s")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per case, best of (default 3)")
+    ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)   # EXUDYN_MODULE
+    args = ap.parse_args(argv)
+    end_time = 0.1 if args.quick else 0.5
+    if args.child:                  # run inside a child with EXUDYN_MODULE set; report JSON
+        print(json.dumps(measure(end_time, args.repeat)))
         return
-    rows = measure(end_time, repeat)
+    path = json_path(args, "mbd_speed", "quick" if args.quick else "")
+    run = Run("mbd_speed")
+    rows = measure(end_time, args.repeat)
     peer = rows[0]["steps_per_s"]
     _print(rows, peer, "exudyn default module")
     env = dict(os.environ, EXUDYN_MODULE="fast")
-    out = subprocess.run([sys.executable, __file__, "--child"] + argv[1:], env=env,
+    child_args = ["--child", "--repeat", str(args.repeat)] + (["--quick"] if args.quick else [])
+    out = subprocess.run([sys.executable, __file__, *child_args], env=env,
                          capture_output=True, text=True, check=True).stdout
     fast = json.loads(out.strip().splitlines()[-1])
     _print(fast, peer, "EXUDYN_MODULE=fast (exudynCPPfast); 'vs rigid' against the default peer")
     for a, b in zip(rows, fast):
         print(f"  fast / default, {a['case']:44s} {a['modes']:3d} modes "
               f"{b['steps_per_s'] / a['steps_per_s']:.2f}")
+    run.write(path, {"end_time_s": end_time, "step_s": H, "default_module": rows,
+                     "fast_module": fast})
 
 
 if __name__ == "__main__":
-    main(sys.argv)
+    main()

@@ -2,6 +2,10 @@
 
     python benchmarks/optimise_speed.py [--json out.json] [--pop 40] [--layups]
 
+At ``chassisfe optimise EXAMPLE``'s defaults: design.yaml, the quasi-static standard states'
+load cases, the default mesh, a population of 40 (``--pop-size``). The JSON goes to
+``benchmarks/results/optimise_speed[_layups].json`` unless ``--json`` says otherwise.
+
 Measured (wall time, median of repeats):
 
 - ``evaluate_s``: one design evaluation with every sensitivity: the load cases (the seven
@@ -27,13 +31,12 @@ car with its tubes only (the panels fixed): ``layups_setup_s``, ``layups_evaluat
 
 from __future__ import annotations
 
-import json
 import os
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from conditions import Run, json_path, parser
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 
@@ -57,13 +60,13 @@ def _timed_batch(model, X):
     return time.perf_counter() - t0, time.process_time() - c0
 
 
-def main(argv: list[str]) -> None:
+def main(args) -> dict:
     from chassisfe.analyses import optimise, pareto, quasi_static
     from chassisfe.analyses.sizing import SizingModel
     from chassisfe.io.design_file import load_design
     from chassisfe.io.vehicle_folder import load_vehicle
 
-    pop = int(argv[argv.index("--pop") + 1]) if "--pop" in argv else 40
+    pop = args.pop
     vehicle = load_vehicle(EXAMPLE)
     design = load_design(EXAMPLE / "design.yaml", vehicle.frame)
     cases = [c.load_case for c in quasi_static.run(vehicle).cases]
@@ -100,11 +103,10 @@ def main(argv: list[str]) -> None:
     out["load_average_end"] = os.getloadavg()[0]
     for k, v in out.items():
         print(f"{k:24s} {v:.4g}" if isinstance(v, float) else f"{k:24s} {v}")
-    if "--json" in argv:
-        Path(argv[argv.index("--json") + 1]).write_text(json.dumps(out, indent=2) + "\n")
+    return out
 
 
-def layups(argv: list[str]) -> None:
+def layups(args) -> dict:
     from dataclasses import replace
 
     from chassisfe.analyses import optimise, quasi_static
@@ -138,9 +140,20 @@ def layups(argv: list[str]) -> None:
     out["load_average_end"] = os.getloadavg()[0]
     for k, v in out.items():
         print(f"{k:30s} {v:.4g}" if isinstance(v, float) else f"{k:30s} {v}")
-    if "--json" in argv:
-        Path(argv[argv.index("--json") + 1]).write_text(json.dumps(out, indent=2) + "\n")
+    return out
+
+
+def cli(argv: list[str] | None = None) -> None:
+    ap = parser(__doc__, "optimise_speed")
+    ap.add_argument("--pop", type=int, default=40,
+                    help="designs in the NSGA-II generation (default 40, the CLI's --pop-size)")
+    ap.add_argument("--layups", action="store_true",
+                    help="the Semi-monocoque with its layups against its tubes only")
+    args = ap.parse_args(argv)
+    path = json_path(args, "optimise_speed", "layups" if args.layups else "")
+    run = Run("optimise_speed")
+    run.write(path, (layups if args.layups else main)(args))
 
 
 if __name__ == "__main__":
-    (layups if "--layups" in sys.argv else main)(sys.argv[1:])
+    cli()

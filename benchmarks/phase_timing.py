@@ -1,4 +1,5 @@
-"""The CPU time of a manoeuvre's dynamic part, for bump_speed.py and turn_speed.py."""
+"""The CPU time of a manoeuvre's dynamic part, for bump_speed.py and turn_speed.py (a helper,
+not a benchmark: run alone it only prints this help)."""
 
 from __future__ import annotations
 
@@ -23,3 +24,10 @@ def cpu_of_phases() -> dict:
             out["cpu_dynamic_s"] += time.process_time() - t0
     manoeuvre._run_phases = timed
     return out
+
+
+if __name__ == "__main__":
+    import argparse
+
+    argparse.ArgumentParser(prog="benchmarks/phase_timing.py", description=__doc__).parse_args()
+    print(__doc__)

@@ -7,14 +7,23 @@ factor on a core of its own (``cpu_of_phases``). The peer in the same run is the
 connector-tyre turn, which has the same chassis and suspension but no spinning wheels: the
 ratio says what the wheels and tyres cost.
 
-The manoeuvre: settle, speed ramp to 11.176 m/s over ``--ramp`` s, ``--hold`` s at speed, then
-a right turn of R = 30 m (4.16 m/s^2) for 60 deg (the limit on wheels is 80 deg, see
-docs/multibody.md; --quick: 20 deg). The rolling tyre runs with mu = 4.5
-(the thesis's value, so nothing slides) and the rigid kinematics.
+The manoeuvre, at ``chassisfe turn EXAMPLE --tyre T --speed 11.176 --radius 30``'s defaults
+(TurnOptions: mu = 1.0 on the rolling tyre, the rigid kinematics, the slip tyre's yaw-rate
+steering, each tyre's own steer time, turn step and angle: 90 deg on connector tyres, 60 on
+wheels): settle, speed ramp to 11.176 m/s over 5 s, 4.5 s at speed, then a right turn of
+R = 30 m (4.16 m/s^2). ``--quick``: 3 s ramp, 0.5 s hold, 20 deg. Whether a tyre reached its
+friction limit (the CLI's "saturated" lines) is in each row's ``saturation``: a turn that
+slides is not a fast turn.
 
-    python benchmarks/turn_speed.py                 # ramp 5 s, hold 4.5 s, 90 deg
+The settings of the figures before issue 28: ``--thesis-mu`` (the rolling tyre at mu = 4.5,
+the thesis's value, so nothing slides; the rigid kinematics were already the default) and
+``--angle 60`` for the full run.
+
+    python benchmarks/turn_speed.py                 # ramp 5 s, hold 4.5 s, 90 / 60 deg
     python benchmarks/turn_speed.py --quick         # ramp 3 s, hold 0.5 s, 20 deg
-    python benchmarks/turn_speed.py --json out.json
+    python benchmarks/turn_speed.py --json out.json # default: benchmarks/results/
+                                                    # turn_speed[_quick][_thesis_mu].json
+    python benchmarks/turn_speed.py --quick --thesis-mu   # the old settings: mu = 4.5
     python benchmarks/turn_speed.py --quick --baseline /tmp/old/src --repeat 2   # old vs new
     python benchmarks/turn_speed.py --quick --tyres slip                         # one tyre
     python benchmarks/turn_speed.py --quick --modes 20   # 20 fixed-interface modes
@@ -31,6 +40,8 @@ older source tree, e.g. ``git archive <commit> src | tar -x -C /tmp/old``), old 
 interleaved, and prints them side by side: dynamic wall time, real-time factor, Newton
 iterations and Jacobians, and the differences of the answers (steady lateral acceleration,
 roll over the turn, every pickup's peak load in the turn: the largest relative difference).
+The old tree gets the steer times and turn steps explicitly (0.5 s and 0.005 s on connector
+tyres, 1.0 s and 0.01 s on wheels; an old TurnOptions may not fill them in).
 ``--repeat N`` runs each case N times and keeps the fastest (the machine is shared: the
 minimum is the least disturbed run); the load average is printed before and after.
 
@@ -39,6 +50,7 @@ Each case runs in its own interpreter (exudyn's module is chosen at its first im
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import os
@@ -46,6 +58,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+from conditions import Run, json_path, parser
 from phase_timing import cpu_of_phases
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
@@ -58,12 +71,18 @@ def child(spec: dict) -> dict:
     wheels.WHEEL_FIRST = spec.get("wheel_first", True)
     from chassisfe.io.vehicle_folder import load_vehicle
 
-    opts = TurnOptions(speed=11.176, radius=30.0, angle=math.radians(spec["angle"]),
-                       ramp_time=spec["ramp"], hold_time=spec["hold"], tyre=spec["tyre"],
-                       mu=4.5, kinematics="rigid",
-                       steer_time=0.5 if spec["tyre"] == "connector" else 1.0,
-                       turn_step=0.005 if spec["tyre"] == "connector" else 0.01,   # the CLI's
-                       n_modes=spec.get("modes"))
+    connector = spec["tyre"] == "connector"
+    angle = spec.get("angle")
+    fields = dict(speed=11.176, radius=30.0, angle=None if angle is None else math.radians(angle),
+                  ramp_time=spec["ramp"], hold_time=spec["hold"], tyre=spec["tyre"],
+                  mu=spec.get("mu", 1.0), kinematics=spec.get("kinematics", "rigid"),
+                  n_modes=spec.get("modes"))
+    if spec.get("src"):        # an old tree: the steps and angle as the CLI's defaults, given
+        fields.update(steer_time=0.5 if connector else 1.0,
+                      turn_step=0.005 if connector else 0.01)
+        if angle is None:
+            fields["angle"] = math.radians(90.0 if connector else 60.0)
+    opts = TurnOptions(**fields)
     cpu = cpu_of_phases()
     result = run(load_vehicle(EXAMPLE), opts)
     s = result.summary()
@@ -71,8 +90,14 @@ def child(spec: dict) -> dict:
     manoeuvre = wall["settle_s"] + wall["dynamic_s"]
     lat = s.get("steady_lateral_acceleration_m_per_s2",
                 s.get("steady_lateral_acceleration_front_m_per_s2"))
+    resolved = opts.resolved() if hasattr(opts, "resolved") else opts
     return {"tyre": spec["tyre"], "wheel_first": wheels.WHEEL_FIRST, "steps": s["steps"],
             "src": spec.get("src", "this tree"),
+            "options": {"mu": opts.mu, "kinematics": opts.kinematics,
+                        "angle_deg": math.degrees(resolved.angle),
+                        "steer_time": resolved.steer_time, "turn_step": resolved.turn_step,
+                        "steering": getattr(resolved, "steering", None),
+                        "ramp_time": opts.ramp_time, "hold_time": opts.hold_time},
             "chassis_modes": s["chassis_modes"], "roll_deg": s.get("roll_deg"),
             "peaks_n": {k: v["peak_n"] for k, v in s.get("peak_pickup_loads_turn",
                                                           {}).items()},
@@ -85,6 +110,7 @@ def child(spec: dict) -> dict:
             "rtf_cpu": s["simulated_s"] / max(cpu["cpu_dynamic_s"], 1e-9),
             "rtf_manoeuvre": s["simulated_s"] / manoeuvre, "completed": s["completed"],
             "lateral_acceleration": lat, "phases": s["phases"],
+            "steady_chassis": s.get("steady_chassis"), "saturation": s.get("saturation"),
             "events": sorted({e["kind"] for e in s["events"]})}
 
 
@@ -130,29 +156,56 @@ def _pct(x) -> str:
     return "n/a" if x is None else f"{x * 100:+.3f} %"
 
 
-def main(argv: list[str]) -> None:
-    if "--child" in argv:
-        print(json.dumps(child(json.loads(argv[argv.index("--child") + 1]))))
+def main(argv: list[str] | None = None) -> None:
+    ap = parser(__doc__, "turn_speed")
+    ap.add_argument("--child", metavar="SPEC", help=argparse.SUPPRESS)   # one case, as JSON
+    ap.add_argument("--quick", action="store_true", help="3 s ramp, 0.5 s hold, 20 deg")
+    ap.add_argument("--modes", type=int, metavar="N",
+                    help="fixed-interface chassis modes (default: the rule, as the CLI)")
+    ap.add_argument("--tyres", default="connector,rolling,slip",
+                    help="comma-separated tyre models (default: all three)")
+    ap.add_argument("--mu", type=float, default=1.0,
+                    help="the rolling tyre's friction (default 1.0, the CLI's)")
+    ap.add_argument("--thesis-mu", action="store_true",
+                    help="mu = 4.5 (the thesis's; the benchmark's setting before issue 28)")
+    ap.add_argument("--kinematics", default="rigid", choices=("rigid", "thesis"),
+                    help="front wheel speeds (default rigid, the CLI's)")
+    ap.add_argument("--angle", type=float, metavar="DEG", help="the turn's angle (default: "
+                    "the CLI's, 90 deg on connector tyres and 60 on wheels; --quick: 20)")
+    ap.add_argument("--repeat", type=int, default=1, metavar="N",
+                    help="run each case N times, keep the fastest")
+    ap.add_argument("--baseline", metavar="SRC",
+                    help="every tyre also from the package in SRC (an older source tree)")
+    ap.add_argument("--old-joint", action="store_true",
+                    help="the wheel tyres also with the old spindle joint order")
+    args = ap.parse_args(argv)
+    if args.child is not None:
+        print(json.dumps(child(json.loads(args.child))))
         return
-    quick = "--quick" in argv
+    quick = args.quick
+    mu = 4.5 if args.thesis_mu else args.mu
     base = dict(ramp=3.0, hold=0.5, angle=20.0) if quick else dict(ramp=5.0, hold=4.5,
-                                                                   angle=60.0)
-    if "--modes" in argv:
-        base["modes"] = int(argv[argv.index("--modes") + 1])
-    tyres = ("connector", "rolling", "slip")
-    if "--tyres" in argv:
-        tyres = tuple(argv[argv.index("--tyres") + 1].split(","))
-    repeat = int(argv[argv.index("--repeat") + 1]) if "--repeat" in argv else 1
-    baseline = argv[argv.index("--baseline") + 1] if "--baseline" in argv else None
+                                                                   angle=None)
+    if args.angle is not None:
+        base["angle"] = args.angle
+    base.update(mu=mu, kinematics=args.kinematics)
+    if args.modes is not None:
+        base["modes"] = args.modes
+    tyres = tuple(t.strip() for t in args.tyres.split(",") if t.strip())
+    repeat, baseline = args.repeat, args.baseline
     cases = []
     for t in tyres:
         cases.append(dict(base, tyre=t))
         if baseline:
             cases.append(dict(base, tyre=t, src=baseline))
-    if "--old-joint" in argv:
+    if args.old_joint:
         cases += [dict(base, tyre=t, wheel_first=False) for t in ("rolling", "slip")]
-    print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} "
-          f"{os.getloadavg()[2]:.2f} (1, 5, 15 min)", flush=True)
+    not_cli = (mu != 1.0 or args.kinematics != "rigid" or args.modes is not None
+               or args.angle is not None)
+    out_path = json_path(args, "turn_speed", "quick" if quick else "",
+                         "thesis_mu" if args.thesis_mu else ("not_cli" if not_cli else ""),
+                         "baseline" if baseline else "")
+    run = Run("turn_speed")
     rows = []
     for spec in cases:
         old = " (old joint order)" if spec.get("wheel_first") is False else ""
@@ -162,8 +215,11 @@ def main(argv: list[str]) -> None:
             rows.append(_fastest(spec, repeat))
         except RuntimeError as exc:             # e.g. an old tree that cannot run a case
             print(f"  failed: {str(exc).strip().splitlines()[-1]}")
+    if not rows:
+        run.write(out_path, rows)
+        raise SystemExit("every case failed")
     loads = os.getloadavg()
-    print(f"load average {loads[0]:.2f} {loads[1]:.2f} {loads[2]:.2f} (after)")
+    print(f"load average {loads[0]:.2f} {loads[1]:.2f} {loads[2]:.2f} (after the cases)")
     print(f"\n{'tyre':10s} {'tree':>5s} {'joint':>6s} {'steps':>6s} {'sim s':>6s} {'build s':>8s} "
           f"{'settle s':>9s} {'dynamic s':>10s} {'RTF dyn':>8s} {'CPU s':>6s} {'RTF CPU':>8s} "
           f"{'x peer':>7s} "
@@ -196,8 +252,11 @@ def main(argv: list[str]) -> None:
               f"{new['dynamic_s']:.1f} s (x{old['dynamic_s'] / new['dynamic_s']:.1f}), "
               f"RTF {old['rtf_dynamic']:.3f} -> {new['rtf_dynamic']:.3f}, steps "
               f"{old['steps']} -> {new['steps']}, lateral acceleration difference {diff}")
-    if "--json" in argv:                               # before the comparisons, in case
-        Path(argv[argv.index("--json") + 1]).write_text(json.dumps(rows, indent=1))
+    for r in rows:
+        if r["tyre"] != "connector" and r["src"] == "this tree" and r["wheel_first"]:
+            print(f"  {r['tyre']} against the connector peer (same run): RTF "
+                  f"{r['rtf_dynamic']:.2f} / {1 / peer:.2f} = {r['rtf_dynamic'] * peer:.2f}; "
+                  f"saturated: {[x['tyre'] for x in r.get('saturation') or []] or 'none'}")
     for new in rows:                                   # old and new trees side by side
         old = next((r for r in rows if r["tyre"] == new["tyre"] and r["src"] != "this tree"),
                    None)
@@ -216,9 +275,8 @@ def main(argv: list[str]) -> None:
               f"{new['rtf_cpu']:.2f}); lateral acceleration {_pct(d['lateral_acceleration'])},"
               f" roll {_pct(d['roll'])}, largest peak pickup load difference "
               f"{_pct(d['peak_pickup_max'])}")
-    if "--json" in argv:
-        Path(argv[argv.index("--json") + 1]).write_text(json.dumps(rows, indent=1))
+    run.write(out_path, rows)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()

@@ -1,0 +1,236 @@
+"""The table of benchmarks/README.md from the results in benchmarks/results/*.json: per
+benchmark the command, what it measures, its peer in the same run, the conditions (date, load
+average before -> after, the share of the cores other jobs took, the commit) and the last
+measured value. A helper, not a benchmark: it measures nothing.
+
+    python benchmarks/results_table.py            # print the table
+    python benchmarks/results_table.py --write    # replace it in benchmarks/README.md
+    python benchmarks/results_table.py --json OUT # the rows as JSON (default: none)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+BEGIN, END = "<!-- results table: begin -->", "<!-- results table: end -->"
+
+
+def _f(x, fmt=".2f"):
+    return "-" if x is None else format(x, fmt)
+
+
+def modal(r):
+    c, x = r["chassisfe"], r["calculix"]
+    return (f"{c['best_s']:.3f} s vs {x['best_s']:.1f} s: **{r['ratio_ccx_over_chassisfe']:.0f}x** "
+            f"(chassisfe 3-node x {c['elements_per_member']}, {c['dof']} DOF, "
+            f"{c['max_error'] * 100:.2f} % from converged; ccx B32R x "
+            f"{x['elements_per_member']}, {x['max_error'] * 100:.2f} %)")
+
+
+def build(r):
+    t = r["times_s"]
+    how = "reduction built" if r.get("reduction_built") else "cache hit"
+    out = (f"FE free-free modes {t['fe_free_free_modes']:.2f} s; multibody car "
+           f"{t['build_vehicle_mbd']:.2f} s ({how})")
+    if "blas" in r:
+        b = r["blas"]
+        out += (f"; Cholesky n = {b['n']}: 1 BLAS thread {min(b['one_thread_s']):.2f} s, 2 "
+                f"threads {min(b['two_threads_s']):.2f} s (**{b['two_over_one']:.1f}x**)")
+    return out
+
+
+def _case(rows, **match):
+    return next((x for x in rows if all(x.get(k) == v for k, v in match.items())), None)
+
+
+def bump(rows):
+    cases = [x for x in rows if "cache" not in x and "baseline" not in x]
+    out = []
+    if cases:
+        a = cases[0]
+        out.append(f"dynamic part {a['simulated_s']:.2f} s simulated in {a['dynamic_s']:.2f} s: "
+                   f"**{a['rtf_dynamic']:.2f}x** real time (CPU {a['rtf_cpu']:.2f}x; with the "
+                   f"settle {a['rtf_manoeuvre']:.2f}x), {a['chassis_modes']} modes")
+        b = next((x for x in cases[1:] if x["module"] != a["module"]), None)
+        if b:
+            out.append(f"peer {b['module']}: {b['rtf_dynamic']:.2f}x (fast module "
+                       f"x{b['dynamic_s'] / a['dynamic_s']:.2f})")
+    cache = {x["cache"]: x for x in rows if "cache" in x}
+    if cache:
+        mb = sum(cache["hit"].get("cache_files_mb") or [0])
+        out.append("build: " + ", ".join(f"{k} **{v['build_s']:.2f} s**" for k, v in
+                                         cache.items()) + f" (cache {mb:.0f} MB)")
+    return "; ".join(out)
+
+
+def turn(rows):
+    peer = _case(rows, tyre="connector", src="this tree")
+    out = []
+    for x in rows:
+        if x["src"] != "this tree" or not x.get("wheel_first", True):
+            continue
+        sat = x.get("saturation") or []
+        o = x.get("options", {})
+        extra = f", mu {o['mu']:g}" if x["tyre"] == "rolling" and o else ""
+        out.append(f"{x['tyre']} **{x['rtf_dynamic']:.2f}x** ({x['simulated_s']:.2f} s in "
+                   f"{x['dynamic_s']:.2f} s{extra}"
+                   + (f"; {len(sat)} tyre(s) saturated" if sat else "") + ")")
+    if peer:
+        out.append("wheels / peer: " + ", ".join(
+            f"{x['tyre']} {x['rtf_dynamic'] / peer['rtf_dynamic']:.2f}" for x in rows
+            if x["tyre"] != "connector" and x["src"] == "this tree"
+            and x.get("wheel_first", True)))
+    return "; ".join(out)
+
+
+def loads(r):
+    s = r["sides"]
+    one, two = s["1"], s[str(r["workers"])]
+    return (f"{r['tasks']} tasks: 1 worker {one['wall_s']:.1f} s, {r['workers']} workers "
+            f"{two['wall_s']:.1f} s: **{r['speedup']:.2f}x** (core share {one['core_share']:.2f}"
+            f" / {two['core_share']:.2f}; fixed overhead {one['overhead_s']:.1f} / "
+            f"{two['overhead_s']:.1f} s)")
+
+
+def optimise(r):
+    if "layups_evaluate_s" in r:
+        return (f"evaluation with every sensitivity **{r['layups_evaluate_s']:.3f} s** "
+                f"({r['dofs']} DOF; tubes only {r['tubes_evaluate_s']:.3f} s, "
+                f"x{r['layups_over_tubes']:.1f}); continuous SLSQP "
+                f"{r['layups_continuous_s']:.0f} s")
+    return (f"evaluation {r['evaluate_s']:.3f} s ({r['dofs']} DOF), continuous "
+            f"{r['continuous_s']:.1f} s; generation of {r.get('pop', 40)}: 1 worker "
+            f"{r['generation_1w_s']:.2f} s, 2 workers {r['generation_2w_s']:.2f} s: "
+            f"**{r['speedup']:.2f}x** (core share {r['core_share_1w']:.2f} / "
+            f"{r['core_share_2w']:.2f})")
+
+
+def cli(r):
+    out = [f"`--help` {r['help']['wall_s']:.2f} s (import {r['import']['wall_s']:.2f} s)"]
+    st = r.get("study")
+    if st:
+        w = st.get("summary_wall_s") or {}
+        out.append(f"study **{st['wall_s']:.1f} s** wall, {st['cpu_s']:.1f} s CPU (own total "
+                   f"{_f(w.get('total'), '.1f')} s)")
+    for k, name in (("study_report", "study page"), ("bump_report", "bump page")):
+        if k in r:
+            out.append(f"{name} {r[k]['wall_s']:.2f} s, {_f(r[k]['page_mb'], '.1f')} MB")
+    if "bump" in r:
+        out.append(f"bump command {r['bump']['wall_s']:.1f} s")
+    if "correlate" in r:
+        out.append(f"correlate example {r['correlate']['wall_s']:.1f} s")
+    return "; ".join(out)
+
+
+def generic(r):
+    return "see the JSON"
+
+
+#: file stem -> (command, what it measures, its peer in the same run, value)
+SPECS = {
+    "modal_vs_calculix": ("`modal_vs_calculix.py`", "free-free modes, 20, at `chassisfe "
+                          "modal`'s mesh", "CalculiX B32R at its 1 % mesh", modal),
+    "modal_vs_calculix_equal_accuracy": ("`modal_vs_calculix.py --equal-accuracy`", "the "
+                                         "same, chassisfe at its coarsest 1 % mesh",
+                                         "CalculiX B32R at its 1 % mesh", modal),
+    "build_speed_blas": ("`build_speed.py --blas`", "the model build's pieces; dense "
+                         "Cholesky on 1 and 2 BLAS threads", "2 BLAS threads", build),
+    "build_speed": ("`build_speed.py`", "the model build's pieces", "-", build),
+    "bump_speed_quick_first_cache": ("`bump_speed.py --quick --first --cache`", "multibody "
+                                     "car build: no cache, miss, hit", "no cache", bump),
+    "bump_speed": ("`bump_speed.py --repeat 2`", "the whole Table 6.2 bump at the CLI's "
+                   "defaults", "exudyn's default module", bump),
+    "bump_speed_quick": ("`bump_speed.py --quick`", "a 1.5 s ramp + hold bump", "exudyn's "
+                         "default module", bump),
+    "turn_speed_quick": ("`turn_speed.py --quick`", "turns on three tyres at the CLI's "
+                         "defaults (20 deg)", "connector-tyre turn", turn),
+    "turn_speed_quick_thesis_mu": ("`turn_speed.py --quick --thesis-mu`", "the same, rolling "
+                                   "tyre at mu 4.5", "connector-tyre turn", turn),
+    "turn_speed": ("`turn_speed.py`", "the whole turns at the CLI's defaults",
+                   "connector-tyre turn", turn),
+    "loads_batch": ("`loads_batch.py`", "`chassisfe loads` Dask batch of 8 bumps at the "
+                    "CLI's defaults", "1 worker", loads),
+    "loads_batch_short": ("`loads_batch.py --short`", "the same, 8 short coarse bumps",
+                          "1 worker", loads),
+    "optimise_speed": ("`optimise_speed.py`", "sizing: evaluation, SLSQP, NSGA-II "
+                       "generation", "1 worker", optimise),
+    "optimise_speed_layups": ("`optimise_speed.py --layups`", "Semi-monocoque layups: "
+                              "evaluation, SLSQP", "its tubes only", optimise),
+    "cli_speed": ("`cli_speed.py`", "the README's commands end to end", "`chassisfe --help`",
+                  cli),
+}
+OTHERS = {
+    "mbd_speed": ("`mbd_speed.py`", "FFRF box frame drop in exudyn", "rigid body"),
+    "marker_footprint": ("`marker_footprint.py`", "rigid markers' moment footprint (a study)",
+                         "the FE nodal moment"),
+    "convergence": ("`convergence.py`", "2- vs 3-node beam convergence (docs/convergence.md)",
+                    "closed forms, NAFEMS"),
+    "layup_frequency": ("`layup_frequency.py`", "torsion frequency by layups (a study)",
+                        "the hand-made car"),
+    "rack_steering_force": ("`rack_steering_force.py`", "skidpad rack force vs quasi-static "
+                            "(a study)", "the quasi-static state"),
+}
+
+
+def conditions(d: dict) -> str:
+    c = d["conditions"]
+    a, b = c["load_average_before"], c.get("load_average_after")
+    others = c.get("others_share")
+    return (f"{c['date'][:16].replace('T', ' ')} UTC, load {a[0]:.1f} -> "
+            f"{_f(b[0] if b else None, '.1f')}"
+            + (f", others {others:.0%} of the cores" if others is not None else "")
+            + f", {c['git_commit'][:7] if c.get('git_commit') else '?'}"
+            + (f" + {len(c['src_uncommitted'])} uncommitted src files"
+               if c.get("src_uncommitted") else ""))
+
+
+def rows() -> list[dict]:
+    out = []
+    for stem, (cmd, what, peer, fmt) in SPECS.items():
+        f = HERE / "results" / f"{stem}.json"
+        if not f.exists():
+            continue
+        d = json.loads(f.read_text())
+        out.append({"file": f"results/{stem}.json", "command": cmd, "what": what, "peer": peer,
+                    "conditions": conditions(d), "value": fmt(d["results"])})
+    for stem, (cmd, what, peer) in OTHERS.items():
+        f = HERE / "results" / f"{stem}.json"
+        d = json.loads(f.read_text()) if f.exists() else None
+        out.append({"file": f"results/{stem}.json" if d else "-", "command": cmd, "what": what,
+                    "peer": peer, "conditions": conditions(d) if d else "not run since issue 28",
+                    "value": "see the JSON" if d else "-"})
+    return out
+
+
+def table() -> str:
+    lines = ["| command | what it measures | peer in the same run | conditions | last "
+             "measured value | JSON |", "|---|---|---|---|---|---|"]
+    for r in rows():
+        lines.append(f"| {r['command']} | {r['what']} | {r['peer']} | {r['conditions']} | "
+                     f"{r['value']} | {r['file']} |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(prog="benchmarks/results_table.py", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--write", action="store_true",
+                    help="replace the table between its markers in benchmarks/README.md")
+    ap.add_argument("--json", metavar="OUT", type=Path, help="the rows as JSON")
+    args = ap.parse_args(argv)
+    text = table()
+    if args.json:
+        args.json.write_text(json.dumps(rows(), indent=1) + "\n")
+    if args.write:
+        readme = HERE / "README.md"
+        s = readme.read_text()
+        i, j = s.index(BEGIN) + len(BEGIN), s.index(END)
+        readme.write_text(s[:i] + "\n" + text + "\n" + s[j:])
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
