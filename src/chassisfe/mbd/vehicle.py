@@ -17,7 +17,8 @@
   are not interface nodes (:func:`interface_nodes`).
 - **ground nodes**: tiny bodies whose six DOFs carry the boundary conditions of Tables 5.1 and
   6.1-6.3 as coordinate constraints, switched on and off per step
-  (:meth:`VehicleMBD.set_ground`); U3 takes the bump profile.
+  (:meth:`VehicleMBD.set_ground`); U3 takes the bump profile. A rear ground node whose
+  upright's yaw a rigid toe link holds never has its UR3 pinned (:func:`ground_dofs_held`).
 
 SAE axes (x forward, y right, z down), SI units. The exudyn items are created once; the steps of a
 manoeuvre only switch constraints (``activeConnector``) and offsets.
@@ -65,6 +66,7 @@ class GroundNode:
     node: int
     xyz: np.ndarray
     constraints: tuple[int, ...]
+    held: tuple[str, ...] = ()           # DOFs the suspension holds: never pinned (set_ground)
 
 
 @dataclass
@@ -113,13 +115,16 @@ class VehicleMBD:
         return np.average(np.array(x), axis=0, weights=np.array(m))
 
     def set_ground(self, pinned, corners=None) -> None:
-        """Pin the named ground DOFs (``TABLE_6_1`` ...) and release the others."""
+        """Pin the named ground DOFs (``TABLE_6_1`` ...) and release the others; a DOF the
+        corner's suspension already holds (``GroundNode.held``, :func:`ground_dofs_held`) is
+        never pinned."""
         pinned = set(pinned)
         for corner, g in self.ground.items():
             if corners is not None and corner not in corners:
                 continue
             for name, item in zip(DOF_NAMES, g.constraints):
-                self.mbs.SetObjectParameter(item, "activeConnector", name in pinned)
+                self.mbs.SetObjectParameter(item, "activeConnector",
+                                            name in pinned and name not in g.held)
 
     def set_steering_held(self, held: bool) -> None:
         if self.steer_hold is not None:
@@ -295,6 +300,8 @@ def build_vehicle_mbd(source: Vehicle | VehicleModel, options: MBDOptions = MBDO
             mc = add_connector(mbs, replace_nodes(c, node_a, node_b), mounts[a], mounts[b],
                                layout.xyz[c.node_a], layout.xyz[c.node_b])
         vm.connectors[c.name] = mc
+    for corner, g in vm.ground.items():
+        g.held = ground_dofs_held(layout, corner)
 
     if options.occupant_preload and len(occupants):
         vm.spring_preload = occupant_spring_preload(fe, gravity)
@@ -304,6 +311,30 @@ def build_vehicle_mbd(source: Vehicle | VehicleModel, options: MBDOptions = MBDO
     _add_steer_hold(vm)
     mbs.Assemble()
     return vm
+
+
+def ground_dofs_held(layout: Layout, corner: str) -> tuple[str, ...]:
+    """The ground node's DOFs that ``corner``'s suspension already holds, which a table's
+    pin would hold twice: UR3 where the tyre connector locks every rotation (the rear
+    TRANSLATOR, 3.4.6: the ground node turns with the upright) and the upright's steer is
+    held by a rigid link (a toe link or tie rod with no elastic root, ``bodies.ElasticRoot``).
+
+    Pinned, that yaw is held by the ground and by the link at once: with the link's toe
+    change per travel zero the two are redundant and share the yaw by the chassis's local
+    compliance at the link's pickup alone (every member rigid), else the pin locks the wheel
+    travel. On examples/deck_table (the toe link's inner end 11 mm from frame node N19) the
+    link pushed 0.7 kN at rest, where the FE's share is 2 N, and 6.5 kN in the bump
+    (docs/multibody.md, "A yaw held twice"). The thesis's rear toe rod on its elastic root
+    (examples/fsae2012) keeps the pin: the root's compliance shares the yaw, as the FE's
+    elastic rod does."""
+    tyre = next((c for c in layout.connectors if c.name == f"{corner}.TYRE"), None)
+    if tyre is None or not all(tyre.type.constrained_mask[3:]):
+        return ()
+    for name in layout.elastic_roots:
+        c = layout.connector(name)
+        if any(layout.owner.get(n, "").startswith(f"{corner}.") for n in (c.node_a, c.node_b)):
+            return ()
+    return ("UR3",)
 
 
 def replace_nodes(c, node_a: str, node_b: str):
