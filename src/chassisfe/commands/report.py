@@ -11,9 +11,6 @@ from typing import Optional
 import typer
 
 from ..errors import InputError
-from ..io.vehicle_folder import load_vehicle
-from ..report.correlation_page import build_correlation_page
-from ..report.interactive import build_report
 from ._common import console, user_errors
 
 
@@ -33,9 +30,15 @@ def register(app: typer.Typer) -> None:
         """Build FOLDER/report.html: one self-contained page (plotly inline, opens offline)
         with the folder's tables beside the thesis's, animated mode shapes, the manoeuvre
         playback and the load and utilisation maps."""
+        from ..io.vehicle_folder import load_vehicle
+        from ..report.correlation_page import build_correlation_page
+        from ..report.folder_check import check_folder
+        from ..report.interactive import build_report
+
         with user_errors():
             if not folder.is_dir():
                 raise InputError(f"{folder}: not a folder", field="FOLDER")
+            check_folder(folder)                 # a damaged file: one line naming it
             model = None
             if vehicle is not None:
                 summary = folder / "summary.json"
