@@ -72,3 +72,23 @@ def test_new_with_a_missing_table_is_one_line(tmp_path):
                       str(tmp_path / "missing.csv")], code=2)
     assert "missing.csv" in result.output and "Traceback" not in result.output
     assert not (tmp_path / "car").exists()
+
+
+def test_a_file_too_big_is_refused_before_it_is_read(tmp_path):
+    """A 30 MB loadcases.yaml took 195 s and 1.9 GB to report a bad node on its line 6: past
+    its limit (20 MB, ~6000 cases) it is one line at once, whatever it holds."""
+    import time
+
+    path = tmp_path / "loadcases.yaml"
+    with open(path, "wb") as fh:          # sparse: 30 MB on paper, nothing on the disk
+        fh.truncate(30_000_000)
+    t0 = time.perf_counter()
+    with pytest.raises(InputError, match="too big for a loadcases file: 30.0 MB, the limit "
+                                         "is 20 MB"):
+        load_loadcases(path)
+    assert time.perf_counter() - t0 < 1.0
+    with pytest.raises(InputError, match="the limit is 100 MB"):
+        (tmp_path / "big.yaml").write_bytes(b"")
+        with open(tmp_path / "big.yaml", "wb") as fh:
+            fh.truncate(101_000_000)
+        load_material_card(tmp_path / "big.yaml")

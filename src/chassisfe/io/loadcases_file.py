@@ -27,6 +27,7 @@ from ..errors import InputError
 from ..model.loadcases import GRAVITY_SAE, LoadCase
 from .yaml_doc import YamlDoc, read_input
 
+LOADCASES_MAX_MB = 20.0     # MB: the largest loadcases.yaml read (load_loadcases)
 CASE_KEYS = ("name", "source", "acceleration", "angular_acceleration", "angular_velocity",
              "gravity", "loads")
 
@@ -99,7 +100,9 @@ def load_loadcases(path: str | Path, nodes=None) -> list[LoadCase]:
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", file=str(path))
-    return parse_loadcases(read_input(path, "loadcases file"), str(path), nodes)
+    # ~3 kB a case: 20 MB is ~6000 cases, parsed (with its line numbers) in about 1.5 min
+    return parse_loadcases(read_input(path, "loadcases file", max_mb=LOADCASES_MAX_MB),
+                           str(path), nodes)
 
 
 def loadcases_text(cases: list[LoadCase]) -> str:

@@ -47,6 +47,7 @@ from .delimited import Table, read_table
 from .yaml_doc import read_input
 
 G = STANDARD_GRAVITY
+LOG_MAX_MB = 1000.0        # MB: a long logger export (1 kHz, 100 channels, 20 min: ~1 GB)
 TIME_NAMES = ("time", "t", "time_s", "elapsed time", "zeit", "temps", "tiempo")
 _CLOCK = re.compile(r"^\d{1,2}:\d{2}")
 _BRACKET = re.compile(r"^(.*?)\s*[\[(]([^\])]*)[\])]\s*$")
@@ -104,7 +105,7 @@ def read_log(path: str | Path, units: dict[str, str] | None = None,
     path = Path(path)
     if not path.is_file():
         raise InputError("log file not found", file=str(path))
-    table = read_table(read_input(path, "log file"), str(path))
+    table = read_table(read_input(path, "log file", max_mb=LOG_MAX_MB), str(path))
     rows = table.rows
     if not rows:
         raise InputError("empty log file", file=str(path))

@@ -49,7 +49,12 @@ _Loader.add_implicit_resolver(
     list("-+0123456789."))
 
 
-def read_input(path: str | Path, what: str = "file") -> str:
+#: MB: the largest input file read (a chassis's deck, tables and YAML are kB to a few MB); a
+#: reader whose files grow with the work (load cases, logs) sets its own
+MAX_INPUT_MB = 100.0
+
+
+def read_input(path: str | Path, what: str = "file", max_mb: float = MAX_INPUT_MB) -> str:
     """The text of an input file, read as UTF-8 (a leading BOM is dropped): the one reader of
     every text file a user gives (YAML, CSV, decks, node and line files). A missing file, a
     folder in its place, a binary file (a NUL byte) and an undecodable byte are one-line
@@ -57,6 +62,15 @@ def read_input(path: str | Path, what: str = "file") -> str:
     path = Path(path)
     if path.is_dir():
         raise InputError(f"is a folder, expected a {what}", file=str(path))
+    try:
+        size = path.stat().st_size
+    except FileNotFoundError:
+        raise InputError(f"file not found, expected a {what}", file=str(path)) from None
+    except OSError as e:
+        raise InputError(f"cannot read: {e.strerror or e}", file=str(path)) from None
+    if size > max_mb * 1e6:         # refused before it is read: no minutes, no gigabytes
+        raise InputError(f"too big for a {what}: {size / 1e6:.1f} MB, the limit is "
+                         f"{max_mb:g} MB", file=str(path))
     try:
         data = path.read_bytes()
     except FileNotFoundError:
