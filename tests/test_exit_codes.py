@@ -94,7 +94,8 @@ BAD_LOADS = [
 def test_bad_loads_option_is_one_line_and_nothing_starts(tmp_path, monkeypatch, args, option):
     def never(*a, **k):
         raise AssertionError("read or built before the options were checked")
-    monkeypatch.setattr("chassisfe.commands.loads.load_vehicle", never)
+    # the reader itself: the command imports it when it runs (tests/test_startup.py)
+    monkeypatch.setattr("chassisfe.io.vehicle_folder.load_vehicle", never)
     out = tmp_path / "out"
     result = run_cli(["loads", str(EXAMPLE), "--out", str(out), *args], code=2)
     _one_line(result, option)

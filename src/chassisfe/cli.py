@@ -1,6 +1,12 @@
 """The ``chassisfe`` command line: a thin layer over analyses/.
 
-Each module in ``chassisfe.commands`` registers its commands on the one Typer app.
+Each module in ``chassisfe.commands`` registers its commands on the one Typer app. Start-up
+is light (``chassisfe --help`` and ``chassisfe laminate`` in well under 0.5 s of CPU,
+benchmarks/startup.py): the command modules import only the light modules their options
+need (errors, model, io) at module level and the analyses and writers inside the command
+that runs them, so no command pays for the multibody engine, xarray, matplotlib, scipy or
+plotly of another (tests/test_startup.py). matplotlib's backend is chosen where pyplot is
+imported (report/mpl.py).
 """
 
 from __future__ import annotations
@@ -10,16 +16,14 @@ import logging
 import pkgutil
 import sys
 
-import matplotlib
 import typer
 from rich.logging import RichHandler
 from typer._click import exceptions as click  # Typer >= 0.24 raises its own copy of Click's
 from typer.core import TyperGroup
 
-matplotlib.use("Agg")          # files only, no display: chosen here, not by the library
-from . import commands  # noqa: E402
-from .commands._common import console, print_error  # noqa: E402
-from .errors import InputError  # noqa: E402
+from . import __version__, commands
+from .commands._common import console, print_error
+from .errors import InputError
 
 
 def _option_name(param) -> str:
@@ -78,10 +82,18 @@ app = typer.Typer(cls=OneLineGroup, add_completion=False, no_args_is_help=True,
 
 
 
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"chassisfe {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
 def _root(verbose: int = typer.Option(0, "--verbose", "-v", count=True,
                                       help="more log messages (-v info, -vv debug)"),
-          quiet: bool = typer.Option(False, "--quiet", "-q", help="errors only")) -> None:
+          quiet: bool = typer.Option(False, "--quiet", "-q", help="errors only"),
+          version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                       help="print the version and exit")) -> None:
     """Elastic FSAE chassis on its suspension: twist, modes, manoeuvres."""
     level = logging.ERROR if quiet else (logging.WARNING, logging.INFO,
                                          logging.DEBUG)[min(verbose, 2)]

@@ -1,4 +1,11 @@
-"""Shared pieces of the CLI: vehicle loading, one-line errors, progress, summaries."""
+"""Shared pieces of the CLI: vehicle loading, one-line errors, progress, summaries.
+
+A command module imports at module level only what its options need to be declared (typer,
+errors, the light modules of defaults such as ``model.layup``), and what its command runs
+(the readers, analyses and writers) inside the command: ``chassisfe --help`` and each
+command start without numpy, scipy, xarray, matplotlib or the multibody engine
+(tests/test_startup.py, benchmarks/startup.py).
+"""
 
 from __future__ import annotations
 
@@ -11,8 +18,6 @@ from rich.console import Console
 from rich.markup import escape
 
 from ..errors import InputError, MechanismError, SolverError, UserFunctionError
-from ..io.bare_frame import bare_vehicle, read_frame
-from ..io.vehicle_folder import load_vehicle
 
 console = Console(stderr=True)
 
@@ -127,6 +132,9 @@ def load_any(example, nodes=None, lines=None, units: str = "in", material: str =
              abaqus=None, stations=None, hardpoints=None, need_layout: bool = True):
     """The base vehicle of a folder, or of a bare frame (``--nodes/--lines`` or ``--abaqus``,
     its stations and corners from ``--stations``, ``--hardpoints`` or derived)."""
+    from ..io.bare_frame import bare_vehicle, read_frame
+    from ..io.vehicle_folder import load_vehicle
+
     if nodes is not None or lines is not None or abaqus is not None:
         if example is not None:
             raise typer.BadParameter("give EXAMPLE, or --nodes and --lines (or --abaqus), "

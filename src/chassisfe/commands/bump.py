@@ -6,15 +6,7 @@ from pathlib import Path
 
 import typer
 
-from ..analyses import bump as analysis
-from ..analyses.bump import BumpOptions
-from ..fe.mesh import MeshOptions
 from ..io.outdir import check_target, staged_output
-from ..io.vehicle_folder import load_vehicle
-from ..report.datasets import save
-from ..report.interactive import build_report
-from ..report.manoeuvre_plots import pickup_axles, plot_all
-from ..report.summary import write_json
 from ._common import command_line, console, exit_code, option_errors, say, step, user_errors
 
 
@@ -46,6 +38,15 @@ def register(app: typer.Typer) -> None:
         Craig-Bampton modes, connector tyres; the vehicle's driver and engine aboard unless
         --no-occupants). Writes history.nc, plots like Figs. 6.4-6.11, pickup loads and
         summary.json; warns about spring stops, wheel lift, divergence."""
+        from ..analyses import bump as analysis
+        from ..analyses.bump import BumpOptions
+        from ..fe.mesh import MeshOptions
+        from ..io.vehicle_folder import load_vehicle
+        from ..report.datasets import save
+        from ..report.interactive import build_report
+        from ..report.manoeuvre_plots import pickup_axles, plot_all
+        from ..report.summary import write_json
+
         with user_errors():
             check_target(out)
             with option_errors({"ramp_time": "--ramp", "hold_time": "--hold",

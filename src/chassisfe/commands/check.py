@@ -6,11 +6,7 @@ from pathlib import Path
 
 import typer
 
-from ..analyses import roll_stiffness
 from ..io.outdir import staged_output
-from ..io.plausible import size_line
-from ..io.vehicle_folder import load_vehicle
-from ..report.check import write_check, write_roll_stiffness
 from ._common import say, step, user_errors
 
 
@@ -26,6 +22,11 @@ def register(app: typer.Typer) -> None:
         with its role, the body it moves with and how it is attached (pickups.csv,
         pickups.md), and each axle's roll stiffness, closed form and FE on a rigid chassis
         (roll_stiffness.csv, roll_stiffness.md)."""
+        from ..analyses import roll_stiffness
+        from ..io.plausible import size_line
+        from ..io.vehicle_folder import load_vehicle
+        from ..report.check import write_check, write_roll_stiffness
+
         with user_errors():
             with step("reading the vehicle"):
                 vehicle = load_vehicle(example)

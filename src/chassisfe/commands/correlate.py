@@ -7,21 +7,9 @@ from pathlib import Path
 
 import typer
 
-from ..analyses.calibration import (PARAMETERS, PRELOAD, TUBE, calibrate, check_name,
-                                    parameter_value)
-from ..analyses.correlation import compare, measured_series
-from ..analyses.recreations import CorrelateOptions, logged_speed, run_test
+from ..analyses.calibration_parameters import PARAMETERS, PRELOAD, TUBE, check_name
 from ..errors import InputError
-from ..fe.mesh import MeshOptions
-from ..io.channel_map import load_channel_map
-from ..io.logger_csv import read_log
 from ..io.outdir import check_target, staged_output
-from ..io.vehicle_folder import load_vehicle
-from ..report.correlation import (display_metrics, metric_text, plot_overlays, summary_of,
-                                  write_metrics, write_overlay_data)
-from ..report.correlation_page import build_correlation_page
-from ..report.datasets import save
-from ..report.summary import write_json
 from ._common import command_line, console, step, user_errors
 
 
@@ -56,6 +44,19 @@ def correlate(
     calibrate those parameters by least squares with 95 % intervals. Writes metrics.csv (in
     microstrain, mm, deg/s, g, km/h under the map's channel names), overlay plots,
     history.nc, summary.json and report.html."""
+    from ..analyses.calibration import calibrate, parameter_value
+    from ..analyses.correlation import compare, measured_series
+    from ..analyses.recreations import CorrelateOptions, logged_speed, run_test
+    from ..fe.mesh import MeshOptions
+    from ..io.channel_map import load_channel_map
+    from ..io.logger_csv import read_log
+    from ..io.vehicle_folder import load_vehicle
+    from ..report.correlation import (display_metrics, metric_text, plot_overlays, summary_of,
+                                      write_metrics, write_overlay_data)
+    from ..report.correlation_page import build_correlation_page
+    from ..report.datasets import save
+    from ..report.summary import write_json
+
     with user_errors():
         check_target(out)
         for name in fit or ():

@@ -6,12 +6,7 @@ from pathlib import Path
 
 import typer
 
-from ..analyses.coupons import reduce_coupons
-from ..io.coupon_file import load_coupons
 from ..io.outdir import check_target, staged_output
-from ..report.coupon_plots import plot_coupons
-from ..report.material_card import write_card, write_specimen_table
-from ..report.summary import write_json
 from ._common import command_line, console, step, user_errors
 
 
@@ -28,6 +23,12 @@ def coupons(
     and strengths from the peak loads, with mean, std and CV over the specimens (none for
     one specimen). Writes material.yaml (the card), specimens.csv, summary.json and the
     stress-strain curves with the fitted chord lines (coupons_<test>.png)."""
+    from ..analyses.coupons import reduce_coupons
+    from ..io.coupon_file import load_coupons
+    from ..report.coupon_plots import plot_coupons
+    from ..report.material_card import write_card, write_specimen_table
+    from ..report.summary import write_json
+
     with user_errors():
         check_target(out)
         with step("reading the coupons"):

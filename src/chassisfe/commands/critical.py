@@ -6,19 +6,17 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 
-from ..analyses import critical as analysis
-from ..fe.mesh import MeshOptions
 from ..io.outdir import check_target, staged_output
-from ..io.vehicle_folder import load_vehicle
-from ..report.critical_plots import plot_critical
-from ..report.datasets import save
-from ..report.summary import write_json
 from ..units import STANDARD_GRAVITY
 from ._common import command_line, console, exit_code, option_errors, say, step, user_errors
 from .bump import _run_with_progress
+
+if TYPE_CHECKING:
+    from ..fe.mesh import MeshOptions
 
 G = STANDARD_GRAVITY
 #: option fields and the options that set them
@@ -35,17 +33,25 @@ DIRECTION = typer.Option("right", help="right or left")
 
 
 def _mesh(order: int, elements: int) -> MeshOptions:
+    from ..fe.mesh import MeshOptions
+
     return MeshOptions(order=order, elements_per_member=elements)
 
 
 def _execute(example: Path, variant: str, no_occupants: bool, out: Path, make_options,
              prefix: str, headline) -> None:
-    """Check the folder, the options, read the vehicle, run, write, report (exit codes of
-    ``_common.exit_code``)."""
+    """Check the folder, the options (``make_options(analyses.critical)``), read the
+    vehicle, run, write, report (exit codes of ``_common.exit_code``)."""
+    from ..analyses import critical as analysis
+    from ..io.vehicle_folder import load_vehicle
+    from ..report.critical_plots import plot_critical
+    from ..report.datasets import save
+    from ..report.summary import write_json
+
     with user_errors():
         check_target(out)
         with option_errors(OPTION_NAMES):
-            options = make_options()
+            options = make_options(analysis)
         with step("reading the vehicle"):
             vehicle = load_vehicle(example).with_variant(variant)
             if no_occupants:
@@ -97,7 +103,7 @@ def register(app: typer.Typer) -> None:
         """Straight-line braking on the slip tyre: speed ramp by the rear drive, then brake
         torque on all four wheels (reacted on the uprights) at a target deceleration with a
         front/rear bias. Events: wheel lock, friction limit, wheel lift."""
-        _execute(example, variant, no_occupants, out, lambda: analysis.BrakingOptions(
+        _execute(example, variant, no_occupants, out, lambda analysis: analysis.BrakingOptions(
             speed=speed, decel=decel_g * G, bias=bias, end_speed=end_speed, ramp_time=ramp,
             hold_time=hold, n_modes=modes, mesh=_mesh(order, elements)), "braking",
             lambda s: f"steady deceleration {_fmt(s.get('steady_deceleration_g'), ' g')} "
@@ -121,7 +127,7 @@ def register(app: typer.Typer) -> None:
     ):
         """The launch at the rear tyres' traction limit: a slip-ratio controller holds the
         rear slip at the Magic Formula's peak. Events: front wheel lift, torque limit."""
-        _execute(example, variant, no_occupants, out, lambda: analysis.LaunchOptions(
+        _execute(example, variant, no_occupants, out, lambda analysis: analysis.LaunchOptions(
             speed=speed, launch_time=time, max_torque=max_torque, ramp_time=ramp,
             hold_time=hold, n_modes=modes, mesh=_mesh(order, elements)), "launch",
             lambda s: f"steady acceleration {_fmt(s.get('steady_acceleration_g'), ' g')} "
@@ -129,8 +135,8 @@ def register(app: typer.Typer) -> None:
                       f"slip {_fmt(s.get('steady_rear_slip_ratio'))} (peak "
                       f"{s['kappa_peak']:.3f})")
 
-    def skidpad_options(radius, direction, speed, margin, angle, ramp, hold, modes, order,
-                        elements, cls=analysis.SkidpadOptions, **more):
+    def skidpad_options(cls, radius, direction, speed, margin, angle, ramp, hold, modes, order,
+                        elements, **more):
         return cls(radius=radius, direction=direction, auto_speed=speed is None,
                    speed=speed or 10.0, margin=margin, angle=math.radians(angle), ramp_time=ramp,
                    hold_time=hold, n_modes=modes, mesh=_mesh(order, elements), **more)
@@ -160,9 +166,9 @@ def register(app: typer.Typer) -> None:
     ):
         """The skidpad: steady turn at the radius near the tyres' limit, the rack steered by a
         yaw-rate controller (path radius held), the speed by the rear drive."""
-        _execute(example, variant, no_occupants, out, lambda: skidpad_options(
-            radius, direction, speed, margin, angle, ramp, hold, modes, order, elements),
-            "skidpad", lateral)
+        _execute(example, variant, no_occupants, out, lambda analysis: skidpad_options(
+            analysis.SkidpadOptions, radius, direction, speed, margin, angle, ramp, hold,
+            modes, order, elements), "skidpad", lateral)
 
     @app.command("turn-braking")
     def turn_braking(
@@ -187,9 +193,9 @@ def register(app: typer.Typer) -> None:
     ):
         """Braking in a turn: the skidpad state, then braking at a target deceleration while
         the steering controller holds the radius. Events: combined slip, wheel lock, lift."""
-        _execute(example, variant, no_occupants, out, lambda: skidpad_options(
-            radius, direction, speed, margin, 80.0, ramp, hold, modes, order, elements,
-            cls=analysis.BrakingInTurnOptions, decel=decel_g * G, bias=bias,
+        _execute(example, variant, no_occupants, out, lambda analysis: skidpad_options(
+            analysis.BrakingInTurnOptions, radius, direction, speed, margin, 80.0, ramp, hold,
+            modes, order, elements, decel=decel_g * G, bias=bias,
             corner_time=corner_time, brake_time=brake_time), "turn_braking",
             lambda s: lateral(s) + f"; braking "
                       f"{_fmt(s.get('braking_deceleration_m_per_s2'), ' g', 1 / G)}")

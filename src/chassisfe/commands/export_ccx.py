@@ -8,10 +8,6 @@ from typing import Optional
 
 import typer
 
-from ..analyses.twist import DEFAULT_LOADS
-from ..assembly.chassis import check_connected
-from ..fe.mesh import MeshOptions, frame_model
-from ..io.calculix import LoadCase, RigidBody, write_deck
 from ..io.outdir import staged_output
 from ._common import (
     abaqus_option, bounded, hardpoints_option, lines_option, load_source, material_option,
@@ -35,6 +31,11 @@ def register(app: typer.Typer) -> None:
         elements: int = typer.Option(16, help="B32R elements per member"),
     ):
         """Write CalculiX decks (B32R, SECTION=PIPE): modal.inp, and twist.inp for a vehicle."""
+        from ..analyses.twist import DEFAULT_LOADS
+        from ..assembly.chassis import check_connected
+        from ..fe.mesh import MeshOptions, frame_model
+        from ..io.calculix import LoadCase, RigidBody, write_deck
+
         with user_errors():
             bounded(modes, "--modes")
             bounded(elements, "--elements", 1, 64)

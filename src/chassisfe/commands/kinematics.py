@@ -7,20 +7,17 @@ Everything is computed and checked before the output folder is touched (staged o
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import TYPE_CHECKING, Optional
 
-import numpy as np
 import typer
 from rich.markup import escape
 
-from ..analyses.kinematics import LinkageLockError, sweep_corner
-from ..analyses.steering import rack_range, steering_calibration
 from ..errors import InputError
 from ..io.outdir import staged_output
-from ..io.vehicle_folder import load_vehicle
-from ..model.suspension import Suspension
-from ..report.kinematics import write_kinematics
 from ._common import bounded, console, say, step, user_errors
+
+if TYPE_CHECKING:
+    from ..model.suspension import Suspension
 
 
 def _front_pair(suspension: Suspension):
@@ -34,6 +31,11 @@ def _steering(suspension: Suspension, rack_mm: float | None, points: int):
     """Calibration over +-rack travel; with the default range a linkage that locks first is
     swept up to 99 % of its reachable range instead (the thesis's rack limit, Table 3.4, is
     'not important for models', 3.4.4)."""
+    import numpy as np
+
+    from ..analyses.kinematics import LinkageLockError
+    from ..analyses.steering import rack_range, steering_calibration
+
     pair = _front_pair(suspension)
     if pair is None or suspension.rack is None:
         return None, None
@@ -66,6 +68,12 @@ def register(app: typer.Typer) -> None:
     ):
         """Wheel-travel sweep of every corner (spring travel, motion ratio, camber, toe,
         caster) and the front steering calibration with Ackermann: CSV and PNG."""
+        import numpy as np
+
+        from ..analyses.kinematics import sweep_corner
+        from ..io.vehicle_folder import load_vehicle
+        from ..report.kinematics import write_kinematics
+
         with user_errors():
             bounded(points, "--points", 2, 1001)
             for option, value in (("--travel-mm", travel_mm), ("--rack-mm", rack_mm)):

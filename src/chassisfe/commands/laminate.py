@@ -8,21 +8,25 @@ tables (or JSON); ``laminate-strains`` writes the files of report/laminate.py.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
 import typer
 from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
 from ..errors import InputError
-from ..fe.laminate import Laminate, angle_sweep, build_laminate
 from ..io.outdir import staged_output
 from ..model.layup import (DEFAULT_CORE_MATERIAL, DEFAULT_PLY_MATERIAL,
                            DEFAULT_PLY_THICKNESS, parse_layup)
-from ..report.laminate import write_strains
 from ._common import say, user_errors
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from ..fe.laminate import Laminate
 
 MM = 1e-3
 PLY_MM = round(DEFAULT_PLY_THICKNESS / MM, 9)
@@ -45,6 +49,8 @@ def laminate(
     as_json: bool = typer.Option(False, "--json", help="print JSON instead of tables"),
 ) -> None:
     """ABD, transverse shear (Rohwer), areal mass and equivalent constants of a layup."""
+    from ..fe.laminate import build_laminate
+
     with user_errors():
         lam = build_laminate(parse_layup(layup, ply, ply_thickness * MM, core))
     summary = laminate_summary(lam)
@@ -56,6 +62,8 @@ def laminate(
 
 def laminate_summary(lam: Laminate) -> dict:
     """The laminate in report units, ready for JSON."""
+    import numpy as np
+
     c = lam.constants
     a_scale, d_scale = np.abs(lam.A).max(), np.abs(lam.D).max()
     return {
@@ -80,6 +88,8 @@ def laminate_summary(lam: Laminate) -> dict:
 
 def _clean(block: np.ndarray, scale: float) -> np.ndarray:
     """Zero the round-off (below 1e-12 of the block's natural scale) so B = 0 reads 0."""
+    import numpy as np
+
     return np.where(np.abs(block) < 1e-12 * scale, 0.0, block)
 
 
@@ -97,8 +107,8 @@ def _print_tables(s: dict) -> None:
     abd = Table(title="ABD: A (N/mm) | B (N) ; B (N) | D (N mm)")
     for name in ("", "x", "y", "xy", "kx", "ky", "kxy"):
         abd.add_column(name, justify="right")
-    full = np.block([[np.array(s["A_N_per_mm"]), np.array(s["B_N"])],
-                     [np.array(s["B_N"]), np.array(s["D_N_mm"])]])
+    a, b, d = s["A_N_per_mm"], s["B_N"], s["D_N_mm"]      # ABD = [[A, B], [B, D]]
+    full = [a[i] + b[i] for i in range(3)] + [b[i] + d[i] for i in range(3)]
     for label, row in zip(("Nx", "Ny", "Nxy", "Mx", "My", "Mxy"), full):
         abd.add_row(label, *(f"{v:.6g}" for v in row))
     out.print(abd)
@@ -127,13 +137,18 @@ def laminate_strains(
     core: str = typer.Option(DEFAULT_CORE_MATERIAL, "--core", help=CORE_HELP),
 ) -> None:
     """Thesis Fig. 2.1: ply strains eps1, eps2, gamma12 against fibre angle under Nx."""
+    import numpy as np
+
+    from ..fe.laminate import angle_sweep
+    from ..report.laminate import write_strains
+
     with user_errors():
         for option, value in (("--step", step_deg), ("--max-angle", max_deg)):
             if not 0 < value <= 360:
                 raise InputError(f"must lie in (0, 360] deg, got {value:g}", field=option)
         if max_deg / step_deg > 10_000:
             raise InputError(f"more than 10000 angles up to {max_deg:g} deg", field="--step")
-        if not np.isfinite(nx):
+        if not math.isfinite(nx):
             raise InputError(f"must be a finite load in N/mm, got {nx:g}", field="--nx")
         theta = np.arange(0.0, max_deg + step_deg / 2, step_deg)
         sweep = angle_sweep(layup, theta, N=(nx / MM, 0.0, 0.0), ply_material=ply,

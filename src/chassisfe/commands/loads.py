@@ -4,32 +4,32 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 
-from ..analyses import loads as loads_analysis
 from ..analyses.cluster import check_scheduler, check_workers
-from ..analyses.loads import MANOEUVRES, check_tasks, make_tasks, model_overrides, parse_value
-from ..analyses.manoeuvre import MAX_MODES
-from ..analyses.quasi_static import STEERING
 from ..errors import InputError
-from ..fe.mesh import MeshOptions
 from ..io.outdir import check_target, staged_output
-from ..io.vehicle_folder import load_vehicle
-from ..model.loadcases import G, STANDARD_STATES, AccelerationState
-from ..report.interactive import build_report
-from ..report.loads import write_loads
 from ._common import (EXIT_TASKS_FAILED, bounded, command_line, console, option_errors, step,
                       user_errors)
+
+if TYPE_CHECKING:
+    from ..model.loadcases import AccelerationState
 
 #: the multibody chassis's options (``MeshOptions`` and ``ModelOptions`` fields)
 MBD_OPTION_NAMES = {"order": "--mbd-order", "elements_per_member": "--mbd-elements",
                     "n_modes": "--modes"}
+#: ``--manoeuvres``'s help: the names of the registry (analyses/registry.py; not imported
+#: for the help, the registry imports every manoeuvre; tests/test_startup.py checks the list)
+MANOEUVRE_NAMES = "bump, turn, braking, launch, skidpad, turn-braking"
 
 
 def parse_state(text: str) -> AccelerationState:
     """``name:ax,ay,nz`` with ax, ay in g (SAE: braking ax < 0, a right turn ay > 0) and nz
     the vertical load factor, e.g. ``kerb:0,0.5,2.5``."""
+    from ..model.loadcases import G, AccelerationState
+
     name, _, values = text.rpartition(":")
     try:
         ax, ay, nz = (float(v) for v in values.split(","))
@@ -67,6 +67,8 @@ def _once(pairs, option: str) -> dict:
 def parse_sweep(text: str) -> tuple[str, list]:
     """``field=v1,v2,...`` or ``manoeuvre.field=...`` (the options dataclass's field, SI:
     ``speed=8,11,14``, ``bump.height=0.02,0.03``; analyses/registry.py)."""
+    from ..analyses.loads import parse_value
+
     key, sep, values = text.partition("=")
     if not sep or not key.strip() or not values.strip():
         raise InputError(f"{text!r}: use field=v1,v2,...", field="--sweep")
@@ -74,6 +76,8 @@ def parse_sweep(text: str) -> tuple[str, list]:
 
 
 def parse_set(text: str) -> tuple[str, object]:
+    from ..analyses.loads import parse_value
+
     key, sep, value = text.partition("=")
     if not sep or not key.strip() or not value.strip():
         raise InputError(f"{text!r}: use field=value", field="--set")
@@ -95,7 +99,7 @@ def register(app: typer.Typer) -> None:
         order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
         elements: int = typer.Option(4, help="chassis elements per member"),
         manoeuvres: str = typer.Option("", "--manoeuvres", help="comma-separated manoeuvres "
-                                       "to run and distil (" + ", ".join(MANOEUVRES) + ")"),
+                                       "to run and distil (" + MANOEUVRE_NAMES + ")"),
         sweep: list[str] = typer.Option(None, "--sweep", help="field=v1,v2,...: one task per "
                                         "value (SI, an options field, e.g. speed=8,11,14, or "
                                         "one manoeuvre's: bump.height=0.02,0.03); repeat for "
@@ -118,6 +122,16 @@ def register(app: typer.Typer) -> None:
         suspension (weight transfer from its own static equilibrium), the loads on every
         chassis node, the envelope per pickup and the ranking by strain energy. Writes
         loadcases.yaml (the input of the strength and optimisation studies)."""
+        from ..analyses import loads as loads_analysis
+        from ..analyses.loads import check_tasks, make_tasks, model_overrides
+        from ..analyses.manoeuvre import MAX_MODES
+        from ..analyses.quasi_static import STEERING
+        from ..fe.mesh import MeshOptions
+        from ..io.vehicle_folder import load_vehicle
+        from ..model.loadcases import STANDARD_STATES
+        from ..report.interactive import build_report
+        from ..report.loads import write_loads
+
         with user_errors():
             check_target(out)
             states = parse_states(state) if state else STANDARD_STATES

@@ -9,11 +9,7 @@ from typing import Optional
 import typer
 
 from ..errors import InputError
-from ..io.bare_frame import read_frame
 from ..io.outdir import staged_output
-from ..io.starter_folder import write_starter
-from ..io.yaml_doc import read_input
-from ..io.vehicle_folder import load_vehicle
 from ._common import abaqus_option, lines_option, nodes_option, say, step, units_option, \
     user_errors
 
@@ -35,6 +31,11 @@ def register(app: typer.Typer) -> None:
         copied in, vehicle.yaml (stations derived, corners from the table) and
         suspension.yaml (the table's layout; springs, tyres and sections to edit), the
         allowables of a steel deck material and design.yaml (the optimiser's groups)."""
+        from ..io.bare_frame import read_frame
+        from ..io.starter_folder import write_starter
+        from ..io.vehicle_folder import load_vehicle
+        from ..io.yaml_doc import read_input
+
         with user_errors():
             if folder.is_dir() and any(folder.iterdir()) and not force:
                 raise InputError("exists and is not empty: give --force to replace it",

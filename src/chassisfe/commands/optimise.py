@@ -7,16 +7,9 @@ from pathlib import Path
 
 import typer
 
-from ..analyses import chassis_loads, esl, optimise, quasi_static
 from ..analyses.cluster import check_scheduler, check_workers
-from ..analyses.loads import check_tasks, make_tasks, model_overrides
 from ..errors import InputError
-from ..fe.mesh import MeshOptions
-from ..io.design_file import load_design
-from ..io.loadcases_file import load_loadcases
 from ..io.outdir import check_target, staged_output
-from ..io.vehicle_folder import load_vehicle
-from ..report.optimise import write_optimise, write_refresh
 from ._common import (EXIT_INFEASIBLE, EXIT_TASKS_FAILED, command_line, console,
                       option_errors, print_error, step, user_errors)
 
@@ -59,6 +52,14 @@ def register(app: typer.Typer) -> None:
         sensitivities, a discrete repair to the catalogue, whole plies and the layup rules,
         the NSGA-II front of mass against twist stiffness; writes the optimised car as the
         variant ``optimised`` of OUT/vehicle."""
+        from ..analyses import chassis_loads, esl, optimise, quasi_static
+        from ..analyses.loads import check_tasks, make_tasks, model_overrides
+        from ..fe.mesh import MeshOptions
+        from ..io.design_file import load_design
+        from ..io.loadcases_file import load_loadcases
+        from ..io.vehicle_folder import load_vehicle
+        from ..report.optimise import write_optimise, write_refresh
+
         with user_errors():
             check_target(out)
             with option_errors({"pop_size": "--pop-size"}):

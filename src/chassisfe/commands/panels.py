@@ -9,14 +9,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import typer
 
 from ..analyses.panel_options import DEFAULT_CORES_MM, DEFAULT_LAYUPS, EDGES, PlateOptions
 from ..errors import InputError
 from ..io.outdir import staged_output
 from ..model.layup import DEFAULT_CORE_MATERIAL, DEFAULT_PLY_MATERIAL, DEFAULT_PLY_THICKNESS
-from ..report.summary import write_json
 from ._common import bounded, command_line, say, step, user_errors
 
 MM = 1e-3
@@ -51,8 +49,11 @@ def panel_study(
     out: Path = typer.Option(..., "--out", help="output folder"),
 ) -> None:
     """Thesis Figs. 2.2-2.3: panel frequencies for several layups and core thicknesses."""
+    import numpy as np
+
     from ..analyses.panel_study import run_cores, run_layups
     from ..report.panels import write_cores, write_layups
+    from ..report.summary import write_json
 
     with user_errors():
         bounded(modes, "--modes", 1, 100)

@@ -8,14 +8,8 @@ from typing import Optional
 
 import typer
 
-from ..analyses import chassis_loads, quasi_static, strength, twist
 from ..errors import InputError
-from ..fe.failure import CRITERIA
-from ..fe.mesh import MeshOptions
-from ..io.loadcases_file import load_loadcases
 from ..io.outdir import check_target, staged_output
-from ..report.interactive import build_report
-from ..report.strength import by_hand, write_strength
 from ._common import (
     abaqus_option, command_line, console, hardpoints_option, lines_option, load_any,
     material_option, nodes_option, select, stations_option, step, units_option, user_errors)
@@ -53,6 +47,13 @@ def register(app: typer.Typer) -> None:
         interlaminar shear, core flatwise compression and (--panel-buckling) plate
         buckling, under every load case solved by inertia relief; reserve factors per
         member and panel, the worst first."""
+        from ..analyses import chassis_loads, quasi_static, strength, twist
+        from ..fe.failure import CRITERIA
+        from ..fe.mesh import MeshOptions
+        from ..io.loadcases_file import load_loadcases
+        from ..report.interactive import build_report
+        from ..report.strength import by_hand, write_strength
+
         with user_errors():
             if criterion not in CRITERIA:
                 raise InputError(f"unknown criterion {criterion!r} (one of "

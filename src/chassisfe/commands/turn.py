@@ -8,16 +8,8 @@ from pathlib import Path
 
 import typer
 
-from ..analyses import turn as analysis
 from ..errors import InputError
-from ..mbd.tyres import TYRES
-from ..fe.mesh import MeshOptions
 from ..io.outdir import check_target, staged_output
-from ..io.vehicle_folder import load_vehicle
-from ..report.datasets import save
-from ..report.interactive import build_report
-from ..report.turn_plots import plot_tyres, plot_turn
-from ..report.summary import write_json
 from ._common import command_line, console, exit_code, option_errors, say, step, user_errors
 from .bump import _run_with_progress
 
@@ -55,9 +47,10 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def turn(
         example: Path = typer.Argument(..., help="vehicle folder (vehicle.yaml, suspension.yaml)"),
-        tyre: str = typer.Option("connector", help=f"tyre model ({', '.join(TYRES)}): connector "
-                                 "(6.2.1), rolling (rigid disc with friction, 6.2.2) or slip "
-                                 "(Magic Formula, force-driven, 7.2.1)"),
+        # the tyre registry's names (mbd/tyres.py TYRES; tests/test_startup.py checks them)
+        tyre: str = typer.Option("connector", help="tyre model: connector (6.2.1), rolling "
+                                 "(rigid disc with friction, 6.2.2) or slip (Magic Formula, "
+                                 "force-driven, 7.2.1)"),
         mu: float = typer.Option(1.0, help="friction coefficient of the rolling tyre"),
         speed: float = typer.Option(11.176, help="speed (m/s)"),
         radius: float = typer.Option(None, help="turn radius (m); or give --accel"),
@@ -91,6 +84,14 @@ def register(app: typer.Typer) -> None:
         spin at omega = v / r (Eq. 6.10) through the same equations; on slip tyres a rear-wheel
         speed controller drives and the tyre forces steer. Writes history.nc, turn_*.png and
         summary.json."""
+        from ..analyses import turn as analysis
+        from ..fe.mesh import MeshOptions
+        from ..io.vehicle_folder import load_vehicle
+        from ..report.datasets import save
+        from ..report.interactive import build_report
+        from ..report.summary import write_json
+        from ..report.turn_plots import plot_tyres, plot_turn
+
         with user_errors():
             check_target(out)
             if (radius is None) == (accel is None):
