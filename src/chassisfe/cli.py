@@ -95,11 +95,21 @@ def _root(verbose: int = typer.Option(0, "--verbose", "-v", count=True,
           version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
                                        help="print the version and exit")) -> None:
     """Elastic FSAE chassis on its suspension: twist, modes, manoeuvres."""
-    level = logging.ERROR if quiet else (logging.WARNING, logging.INFO,
-                                         logging.DEBUG)[min(verbose, 2)]
-    logging.basicConfig(level=level, format="%(name)s: %(message)s", force=True,
+    configure_logging(verbose, quiet)
+
+
+def configure_logging(verbose: int = 0, quiet: bool = False) -> None:
+    """``-q``: errors only (the progress lines too); ``-v``: chassisfe's info, ``-vv`` its
+    debug; the libraries (Dask, matplotlib, numba ...) at warnings whatever the verbosity,
+    so ``-vv`` is chassisfe's debug, not theirs."""
+    own = logging.ERROR if quiet else (logging.WARNING, logging.INFO,
+                                       logging.DEBUG)[min(verbose, 2)]
+    logging.basicConfig(level=logging.ERROR if quiet else logging.WARNING,
+                        format="%(name)s: %(message)s", force=True,
                         handlers=[RichHandler(console=console, show_time=False,
                                               show_path=False, markup=False)])
+    logging.getLogger("chassisfe").setLevel(own)
+    console.quiet = quiet
 
 
 for _info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):

@@ -31,8 +31,13 @@ EXIT_INTERRUPTED = 130      #: Ctrl-C
 
 
 def print_error(message: str) -> None:
-    """``error: <message>`` on stderr, the message printed literally (no Rich markup)."""
-    console.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
+    """``error: <message>`` on stderr, the message printed literally (no Rich markup); shown
+    with ``-q`` too (only errors are)."""
+    quiet, console.quiet = console.quiet, False
+    try:
+        console.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
+    finally:
+        console.quiet = quiet
 
 
 def say(message: str) -> None:
