@@ -179,6 +179,9 @@ def test_bad_options_name_the_field():
     with pytest.raises(InputError) as exc:
         critical.SkidpadOptions(angle=math.radians(85.0))
     assert exc.value.field == "angle"
+    with pytest.raises(InputError) as exc:      # a share of the tyres' peak
+        critical.SkidpadOptions(margin=7.0)
+    assert exc.value.field == "margin"
     r = CliRunner().invoke(app, ["braking", str(EXAMPLE), "--bias", "2", "--out",
                                  "/tmp/never-written"])
     assert r.exit_code == 2 and "--bias" in r.output

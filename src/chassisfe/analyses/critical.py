@@ -129,6 +129,7 @@ class SkidpadOptions(SlipOptions):
     def __post_init__(self):
         super().__post_init__()
         _check_positive(self, ("radius", "margin", "angle", "steer_time", "turn_step"))
+        _check_fraction(self, "margin")     # of the tyres' peak: above 1 they cannot hold it
         if self.direction not in ("right", "left"):
             raise InputError(f"must be right or left, got {self.direction!r}",
                              field="direction")
