@@ -316,7 +316,11 @@ def test_the_optimised_car_meets_its_targets(chain):
 def test_the_manoeuvres_recorded_loads_balance_the_chassis(chain, manoeuvre):
     """Pickups (off-frame ones under their own names), occupants, the drive and gravity give
     the chassis its m a at every sample (tests/test_own_car_manoeuvre.py's check, from the
-    command's history.nc): 1e-4 of the largest pickup load."""
+    command's history.nc): 1e-3 of the largest pickup load. What is left is the bump's Newton
+    tolerance (relative 1e-5): on the deck car 0.74 N of 1.29 kN (5.7e-4) in the last steps
+    before its bump, 1.6e-3 N with a tolerance of 1e-8; a lost or doubled pickup load is
+    10-1000 N. (1e-4 passed while the rear's yaw fight, docs/multibody.md, made the largest
+    load 6.3 kN.)"""
     import xarray as xr
 
     folder = chain.outputs[manoeuvre]
@@ -328,7 +332,7 @@ def test_the_manoeuvres_recorded_loads_balance_the_chassis(chain, manoeuvre):
     share = float(np.abs(residual).max()) / largest
     print(f"\n{chain.name} {manoeuvre}: largest pickup load {largest:.0f} N, Newton residual "
           f"{share:.1e} of it")
-    assert share < 1e-4
+    assert share < 1e-3
 
 
 @slow

@@ -24,6 +24,10 @@ multibody vehicle it ran on (``result.vehicle_mbd``), after the run:
    An off-frame pickup's load is named by its own node (``LF.CHASSIS.FUCAF``), which the FE
    chassis ties to its tube or bracket; on the condensed chassis it acts at the frame node its
    marker is anchored to, with the lever (``mbd/offframe.py``);
+   a run with a pickup moment beyond the largest pickup force of its instant times the
+   frame's size is refused (``mbd/records.implausible_moments``: a redundant pair of rigid
+   markers on too coarse a mesh, the rack's two mounts at 1 element per member, took
+   +-7.8e11 N m, which balanced and gave strength RF 7e-11);
 3. **the balance**: the recorded frame acceleration balances the recorded loads only to the
    multibody solver's tolerance (~3e-5 of the largest pickup load in force) and leaves out the
    chassis's elastic inertia (up to ~8e-3 in moment); the case takes the rigid-body
@@ -57,9 +61,10 @@ import numpy as np
 import scipy.linalg as sla
 
 from ..assembly.loads import balanced, rigid_inertia
-from ..errors import LoadBalanceError
+from ..errors import InputError, LoadBalanceError
 from ..fe.coupling import distributing_coupling
 from ..mbd.flexible import nearby_mesh_nodes
+from ..mbd.records import implausible_moments, moment_message
 from ..mbd.vehicle import VehicleMBD
 from ..model.loadcases import LoadCase
 from . import chassis_loads
@@ -398,6 +403,9 @@ def distill(result: ManoeuvreResult, label: str | None = None, extra_times=(),
         raise ValueError("distillation needs the flexible chassis the manoeuvre ran on")
     ds = result.dataset
     label = label or result.record.manoeuvre.name
+    bad = implausible_moments(vm, ds)      # no such load case: the mesh cannot carry them
+    if bad:
+        raise InputError(moment_message(bad))
     instants = critical_instants(vm, ds, extra_times)
     inertia = (rigid_body_inertia(vm) if "frame_torque" in ds
                and np.any(ds["frame_torque"].values) else None)

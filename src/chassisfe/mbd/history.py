@@ -111,7 +111,10 @@ def attach_recorder(vm: VehicleMBD, nodes) -> Recorder:
 
     for c in vm.corners:
         rec.add("spring_len", obj(vm.spring(c).spring, out.Distance), (c,))
+        # exudyn's Force of a spring-damper is a vector: tension times the unit vector of its
+        # Displacement (marker 0 -> 1), recorded with it (mbd/records.py takes the tension)
         rec.add("spring_force", obj(vm.spring(c).spring, out.Force), (c,))
+        rec.add("spring_vec", obj(vm.spring(c).spring, out.Displacement), (c,))
         rec.add("tyre_d", obj(vm.tyre(c).spring, out.DisplacementLocal), (c,))
         rec.add("tyre_f", obj(vm.tyre(c).spring, out.ForceLocal), (c,))
         g = vm.ground[c]

@@ -34,7 +34,8 @@ from ..fe.solvers import one_blas_thread
 from .contract import Event, Manoeuvre, Phase, RunRecord, SolverSettings, Variable
 from .history import attach_recorder
 from .newton_matrix import NewtonMatrixRenewal
-from .records import history_dataset, peak_pickup_loads, spring_and_tyre_events
+from .records import (history_dataset, peak_pickup_loads, plausibility_events,
+                      spring_and_tyre_events)
 from .settle import settle
 from .vehicle import VehicleMBD
 
@@ -62,6 +63,7 @@ def run_manoeuvre(vm: VehicleMBD, manoeuvre: Manoeuvre, nodes=(),
     record.wall_s["total_s"] = time.perf_counter() - t_start
     record.dataset = history_dataset(vm, record)
     record.events.extend(spring_and_tyre_events(vm, record.dataset))
+    record.events.extend(plausibility_events(vm, record.dataset))
     record.events.extend(manoeuvre.events(vm, record))
     return record
 

@@ -9,6 +9,7 @@ import xarray as xr
 
 from .contract import Event, RunRecord, Variable
 from .history import drive_force, occupant_loads, pickup_forces, pickup_moments
+from .bodies import CHASSIS
 from .vehicle import VehicleMBD
 
 AXES = ["x", "y", "z"]
@@ -57,7 +58,7 @@ def history_dataset(vm: VehicleMBD, record: RunRecord) -> xr.Dataset:
     variables = {
         "spring_dl": Variable(tc, stack("spring_len", corners) - L0, "m",
                               "spring length minus initial length (extension +)"),
-        "spring_force": Variable(tc, stack("spring_force", corners), "N", "tension +"),
+        "spring_force": Variable(tc, spring_tension(rec, corners, n), "N", "tension +"),
         "tyre_dl": Variable(tc, stack("tyre_d", corners, [0])[..., 0], "m",
                             "tyre connector U1 (ground node along the kingpin axis, upright "
                             "frame)"),
@@ -141,6 +142,20 @@ def history_dataset(vm: VehicleMBD, record: RunRecord) -> xr.Dataset:
     return ds
 
 
+def spring_tension(rec, corners, n: int) -> np.ndarray:
+    """(time, corner) each spring-damper's force, tension positive: its Force vector (tension
+    times the unit vector of its Displacement, marker 0 -> 1) along that Displacement. (The
+    records took the vector's global x component until this was found: on examples/deck_table
+    1.6 N for the front springs' 103 N.)"""
+    out = np.zeros((n, len(corners)))
+    for k, c in enumerate(corners):
+        f, d = rec.array("spring_force", (c,)), rec.array("spring_vec", (c,))
+        if len(f):
+            out[:, k] = np.einsum("ni,ni->n", f, d) / np.maximum(np.linalg.norm(d, axis=1),
+                                                                 1e-300)
+    return out
+
+
 def frame_torque(vm: VehicleMBD, t: np.ndarray) -> np.ndarray:
     """(time, 3) the torques on the chassis's floating frame at the sample times ``t``, summed
     (global axes, N m): the drive reactions logged by ``tyre_force.add_rear_drive``, zero
@@ -183,6 +198,119 @@ def spring_and_tyre_events(vm: VehicleMBD, ds: xr.Dataset) -> list[Event]:
             events.append(Event("wheel_lift", float(t[i]), c,
                                 f"tyre connector in tension ({f[i]:.1f} N): the wheel would "
                                 "leave the ground"))
+    return events
+
+
+# --- what no suspension does ----------------------------------------------------------------
+
+#: A pickup load beyond this many times the car's weight is reported (``pickup_peak``): the
+#: busiest pickup of the examples' bumps and design states carries 0.5-2.5 weights
+#: (examples/deck_table's bump 2.2, examples/pushrod_arb's 0.6); a rear yaw held twice made
+#: 9.8 on the deck car (docs/multibody.md, "A yaw held twice"), a locked rear ~30.
+PEAK_WEIGHTS = 5.0
+#: A corner is reported locked (``suspension_locked``) when the load change at its chassis
+#: pickups exceeds LOCK_LINKS times its spring-damper's force change and LOCK_WEIGHTS times
+#: the car's weight: a working corner's links carry about its spring's change (0.8-1.6 on
+#: examples/deck_table's bump), a locked one's links fight (8.0 with a rear toe change per
+#: travel held by the ground's yaw pin: the springs moved 2.5 mm of their 6.6).
+LOCK_LINKS = 5.0
+LOCK_WEIGHTS = 3.0
+
+
+def corner_pickups(vm: VehicleMBD) -> dict[str, list[str]]:
+    """Per corner, the chassis pickups (as recorded) of the connectors to its bodies."""
+    layout, out = vm.layout, {c: [] for c in vm.corners}
+    for c in layout.connectors:
+        for chassis_end, other in ((c.node_a, c.node_b), (c.node_b, c.node_a)):
+            if layout.owner.get(chassis_end) != CHASSIS:
+                continue
+            corner = layout.owner.get(other, "").split(".")[0]
+            pickup = layout.pickup(chassis_end)
+            if corner in out and pickup not in out[corner]:
+                out[corner].append(pickup)
+    return out
+
+
+def frame_size(vm: VehicleMBD) -> float:
+    """The frame's size (m): the largest extent of its nodes."""
+    return float(np.ptp(vm.fe.bare_chassis.model.xyz, axis=0).max())
+
+
+def implausible_moments(vm: VehicleMBD, ds: xr.Dataset) -> list[dict]:
+    """Pickups whose recorded moment exceeds the largest pickup force of the same instant
+    times the frame's size (no suspension makes such a couple on a frame: a constraint's
+    multiplier that nothing determines, docs/multibody.md), each at its worst instant, worst
+    first: ``pickup``, ``time_s``, ``moment_nm``, ``force_n`` (the instant's largest pickup
+    force), ``size_m``."""
+    if "pickup_moment" not in ds or not ds.sizes.get("time"):
+        return []
+    t, size = ds["time"].values, frame_size(vm)
+    m = np.linalg.norm(ds["pickup_moment"].values, axis=2)            # (time, pickup)
+    f = np.linalg.norm(ds["pickup_force"].values, axis=2).max(axis=1)  # (time,)
+    ratio = m / np.maximum(f * size, 1e-300)[:, None]
+    out = []
+    for k in np.flatnonzero((ratio > 1.0).any(axis=0)):
+        i = int(np.argmax(ratio[:, k]))
+        out.append({"pickup": str(ds["pickup"].values[k]), "time_s": float(t[i]),
+                    "moment_nm": float(m[i, k]), "force_n": float(f[i]), "size_m": size})
+    return sorted(out, key=lambda x: -x["moment_nm"] / max(x["force_n"], 1e-300))
+
+
+def moment_message(bad: list[dict]) -> str:
+    """One line on :func:`implausible_moments`' pickups, with the option to change."""
+    w = bad[0]
+    names = ", ".join(b["pickup"] for b in bad[:4]) + (" ..." if len(bad) > 4 else "")
+    return (f"pickup moments beyond the largest pickup force times the frame's size at "
+            f"{names} ({w['moment_nm']:.3g} N m at t = {w['time_s']:.4f} s against "
+            f"{w['force_n']:.0f} N x {w['size_m']:.2f} m): no suspension puts that on a "
+            f"frame; a redundant pair of rigid markers (the rack's two mounts) on a chassis "
+            f"mesh too coarse for them does: give the multibody chassis 2 or more elements "
+            f"per member (bump/turn --elements, loads --mbd-elements)")
+
+
+def plausibility_events(vm: VehicleMBD, ds: xr.Dataset) -> list[Event]:
+    """What no suspension does, each as one event (docs/multibody.md, "Checks on the loads"):
+    ``implausible_moment`` (:func:`implausible_moments`), ``pickup_peak`` (a pickup load beyond
+    ``PEAK_WEIGHTS`` times the car's weight after the settle) and ``suspension_locked`` (a
+    corner whose links' load changes beyond ``LOCK_LINKS`` times its spring-damper's and
+    ``LOCK_WEIGHTS`` times the car's weight: it fights instead of moving on its spring)."""
+    events = []
+    if not ds.sizes.get("time"):
+        return events
+    bad = implausible_moments(vm, ds)
+    if bad:
+        events.append(Event("implausible_moment", bad[0]["time_s"], bad[0]["pickup"],
+                            moment_message(bad)))
+    weight = vm.total_mass * float(np.linalg.norm(vm.options.gravity))
+    t = ds["time"].values
+    dynamic = t > float(ds.attrs.get("gravity_step_s", 0.0)) + 1e-9
+    if weight <= 0 or not dynamic.any():
+        return events
+    f = np.linalg.norm(ds["pickup_force"].values[dynamic], axis=2)      # (time, pickup)
+    i, k = np.unravel_index(int(np.argmax(f)), f.shape)
+    if f[i, k] > PEAK_WEIGHTS * weight:
+        events.append(Event("pickup_peak", float(t[dynamic][i]), str(ds["pickup"].values[k]),
+                            f"pickup load {f[i, k] / 1e3:.3g} kN, {f[i, k] / weight:.1f} times "
+                            f"the car's weight ({weight:.0f} N; a suspension puts at most "
+                            f"~3 on a pickup): look for a spring on its stops, a locked "
+                            f"corner or a constraint held twice"))
+    forces = ds["pickup_force"].values[dynamic]
+    pickups = [str(p) for p in ds["pickup"].values]
+    for c, names in corner_pickups(vm).items():
+        idx = [pickups.index(n) for n in names if n in pickups]
+        if not idx:
+            continue
+        change = np.linalg.norm(forces[:, idx] - forces[:1, idx], axis=2)    # (time, pickup)
+        spring = float(np.ptp(ds["spring_force"].sel(corner=c).values[dynamic]))
+        worst = float(change.max())
+        if worst > LOCK_WEIGHTS * weight and worst > LOCK_LINKS * spring:
+            i, k = np.unravel_index(int(np.argmax(change)), change.shape)
+            events.append(Event("suspension_locked", float(t[dynamic][i]), c,
+                                f"{pickups[idx[k]]}'s load changed by {worst / 1e3:.3g} kN, "
+                                f"the spring-damper's force by {spring:.0f} N: the corner "
+                                f"fights on its links instead of moving on its spring (a "
+                                f"constraint held twice: e.g. a toe link against a ground "
+                                f"node holding the upright's yaw)"))
     return events
 
 

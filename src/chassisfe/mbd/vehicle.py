@@ -307,10 +307,51 @@ def build_vehicle_mbd(source: Vehicle | VehicleModel, options: MBDOptions = MBDO
         vm.spring_preload = occupant_spring_preload(fe, gravity)
         for corner, tension in vm.spring_preload.items():
             mbs.SetObjectParameter(vm.spring(corner).spring, "force", tension)
+    if vm.chassis is not None:
+        check_locked_marker_pairs(vm)
     _add_drive(vm, ground_coord)
     _add_steer_hold(vm)
     mbs.Assemble()
     return vm
+
+
+def check_locked_marker_pairs(vm: VehicleMBD) -> None:
+    """Refuse two chassis markers that lock every rotation of one rigid body (the rack's two
+    TRANSLATOR mounts) where either marker's footprint reaches the other's node (2-node beams,
+    1 element per member: each marker then spans the whole tube between them). Both hold the
+    body's rotations, a redundant pair whose moments only the chassis's resistance to the two
+    footprints turning apart decides; spanning the tube, that is the frame's bending between
+    far nodes: on examples/pushrod_arb 367 N m at rest on a statically complete basis, up to
+    +-5e11 N m on the default one, balanced (docs/multibody.md, "Checks on the loads"). With
+    2 elements per member they share a midpoint only: 3.5 N m."""
+    layout, chassis = vm.layout, vm.chassis
+    locked: dict[str, list[str]] = {}
+    for mc in vm.connectors.values():
+        c = layout.connector(mc.connector.name)
+        if mc.kind != "generic" or not all(c.type.constrained_mask[3:]):
+            continue
+        for end, other in ((c.node_a, c.node_b), (c.node_b, c.node_a)):
+            body = layout.owner.get(other, "")
+            if layout.owner.get(end) == CHASSIS and not body.startswith("GROUND-"):
+                locked.setdefault(body, []).append(layout.anchor(end))
+    for body, anchors in locked.items():
+        for i, a in enumerate(anchors):
+            for b in anchors[i + 1:]:
+                ia, ib = chassis.mesh_node(a), chassis.mesh_node(b)
+                if a != b and (ib in chassis.nearby_nodes(ia, vm.options.marker_rings)
+                               or ia in chassis.nearby_nodes(ib, vm.options.marker_rings)):
+                    raise InputError(
+                        f"{body}'s mounts {a} and {b} both hold its rotations, and on this "
+                        f"chassis mesh ({_elements(vm.options.mesh)}) each mount's rigid marker "
+                        f"reaches the other's node: their moments would be a fight across the "
+                        f"whole tube (up to 5e11 N m on examples/pushrod_arb); give the "
+                        f"multibody chassis 2 or more elements per member (bump/turn "
+                        f"--elements, loads --mbd-elements)")
+
+
+def _elements(mesh) -> str:
+    n = mesh.elements_per_member
+    return f"{n} element{'' if n == 1 else 's'} per member, order {mesh.order}"
 
 
 def ground_dofs_held(layout: Layout, corner: str) -> tuple[str, ...]:
