@@ -32,8 +32,8 @@ from ..fe.solvers import ModalResult, solve_modes
 from ..model.vehicle import Vehicle
 from .kinematics import motion_ratio
 from .roll_stiffness import heave_rates, twist_rates
-from ..fe.classify import (SUSPENSION_KINDS, classify_on_suspension, first_of_each, mode_shares,
-                           rigid_fit)
+from ..fe.classify import (SUSPENSION_KINDS, first_of_each, mode_shares, name_modes, rigid_fit,
+                           with_unsprung)
 from ..assembly.vehicle import VehicleModel, build_vehicle_model
 
 
@@ -219,20 +219,19 @@ def run(vehicle: Vehicle, n_modes: int = 20, mesh: MeshOptions = MeshOptions(),
                         free_motions=0 if tyre_guides else 3)  # x, y, yaw on sliding tyres
     t2 = time.perf_counter()
     u = modes.shapes.reshape(model.n_nodes, 6, -1)[vm.sprung_nodes, :3]
-    shares = mode_shares(model.xyz[vm.sprung_nodes], u)
     axle_x = tuple(float(np.mean([vm.suspension.corner(c).point("WHEEL_CENTRE")[0]
                                   for c in vm.corners if vm.suspension.corner(c).axle == a]))
                    for a in ("rear", "front"))
-    kinds = classify_on_suspension(model.xyz[vm.sprung_nodes], u, shares, axle_x)
-    # a mode in which the chassis carries little of the kinetic energy is a wheel-hop or a
-    # suspension-member mode, not a chassis mode
+    # the chassis's (and what rides on it's) share of each mode's kinetic energy: a mode in
+    # which it carries little is a wheel-hop or a suspension-member mode (fe/classify.py)
     sprung = np.zeros(model.n_dof)
     carried = np.concatenate([vm.sprung_nodes, vm.occupant_body_nodes(coupled_only=True)])
     sprung[(6 * carried[:, None] + np.arange(6)).ravel()] = 1.0
     phi = modes.shapes
     share = np.einsum("ij,ij->j", phi * sprung[:, None], M @ (phi * sprung[:, None])) \
         / np.einsum("ij,ij->j", phi, M @ phi)
-    kinds = [k if s >= 0.3 else "other" for k, s in zip(kinds, share)]
+    shares = with_unsprung(mode_shares(model.xyz[vm.sprung_nodes], u, axle_x=axle_x), share)
+    kinds, _ = name_modes(shares, SUSPENSION_KINDS + ("other",), on_suspension=True)
     first = first_of_each(kinds, modes.frequencies_hz, SUSPENSION_KINDS)
     ratios = {c: motion_ratio(vm.suspension.corner(c)) for c in vm.corners}
     closed, rates, roll_rates = closed_form_rates(vm, ratios)

@@ -5,11 +5,18 @@ section's translation (tx, ty, tz) and roll rx about its centroid (u_y = t_y - r
 u_z = t_z + rx dy). A section that rolls about a point inside its own height (a frame's
 shear centre is rarely its centroid) is rolling, not swaying: the lateral translation is
 taken at the pivot inside the section that makes it smallest. Along x, the series are split
-into a rigid part (mean roll; ty and tz
-linear in x: lateral/yaw, heave/pitch) and an elastic part (roll varying along x: torsion;
-ty, tz bending away from their linear fit: lateral bending, bending). Each part's share of
-the mode's motion names it: rotation about x is twisting, about z lateral bending, about y
-bending (thesis 5.2.1).
+into a rigid part (mean roll; ty linear in x: lateral and yaw; tz linear in x: heave and
+pitch) and an elastic part (roll varying along x: torsion; ty, tz bending away from their
+linear fit: lateral bending, bending). Each part's share of the mode's motion names it:
+rotation about x is twisting, about z lateral bending, about y bending (thesis 5.2.1).
+
+One rule (:func:`name_mode`) turns a mode's shares into its name, and the shares it reads are
+the ones stored and shown (modal.nc ``share``, the report's "Classifier shares"): the name is
+a function of the shares alone. On the suspension the shares carry one more category,
+``unsprung``: the share of the mode's kinetic energy outside the chassis (wheels and
+suspension members), the chassis's own categories scaled to the rest; and heave and pitch are
+split about the axles, so that the larger of the two is Milliken's centre-of-oscillation rule
+(RCVD 16.2: between the axles pitch, outside heave).
 """
 
 from __future__ import annotations
@@ -18,8 +25,12 @@ import numpy as np
 
 from .solvers import one_blas_thread
 
-CATEGORIES = ("heave", "pitch", "roll", "lateral", "axial", "torsion", "lateral_bending",
-              "bending", "local")
+CATEGORIES = ("heave", "pitch", "roll", "lateral", "yaw", "axial", "torsion",
+              "lateral_bending", "bending", "local", "unsprung")
+#: what the shares' names mean on the page
+LABELS = {"lateral": "lateral (sway)", "axial": "axial (fore-aft)",
+          "lateral_bending": "lateral bending",
+          "unsprung": "wheels and suspension members"}
 FREE_FREE_KINDS = ("torsion", "lateral_bending", "bending")
 SUSPENSION_KINDS = ("heave", "pitch", "roll", "torsion", "lateral_bending", "bending")
 
@@ -31,11 +42,17 @@ def _slices(x: np.ndarray, n_slices: int):
 
 
 @one_blas_thread           # many small least-squares fits: 2 threads only wait for each other
-def mode_shares(xyz: np.ndarray, u: np.ndarray, n_slices: int = 14) -> np.ndarray:
-    """Shares (n_modes, len(CATEGORIES)) of each mode's squared motion; rows sum to 1.
+def mode_shares(xyz: np.ndarray, u: np.ndarray, n_slices: int = 14,
+                axle_x: tuple[float, float] | None = None) -> np.ndarray:
+    """Shares (n_modes, len(CATEGORIES)) of each mode's squared motion; rows sum to 1
+    (``unsprung`` 0: :func:`with_unsprung` adds it).
 
     ``xyz`` (n, 3) chassis node positions, ``u`` (n, 3, n_modes) their translations.
-    """
+    ``axle_x`` (the two axles' x): the linear part of tz is split into heave and pitch by the
+    axles' motions z_1, z_2 (heave ((z_1 + z_2) / 2)^2 against pitch ((z_1 - z_2) / 2)^2 of
+    its energy: heave is the larger exactly when the axles move in phase, the centre of
+    oscillation outside the wheelbase); without, about the sections' centroid (mean and
+    slope)."""
     n_modes = u.shape[2]
     groups = [g for g in _slices(xyz[:, 0], n_slices) if len(g) >= 3]
     xs, radius, fits, resid = [], [], [], np.zeros(n_modes)
@@ -83,49 +100,129 @@ def mode_shares(xyz: np.ndarray, u: np.ndarray, n_slices: int = 14) -> np.ndarra
     tz_mean, tz_slope, tz_bend = linear_split(tz)
     rx_mean = np.average(rx, axis=0, weights=w)[None]
     r2 = np.array(radius) ** 2                 # (ns, n_modes): about each pivot
+    heave, pitch = tz_mean**2, tz_slope**2
+    if axle_x is not None:
+        coef, *_ = np.linalg.lstsq(V * Wsqrt, tz * Wsqrt, rcond=None)
+        centre = np.average(xs, weights=w)
+        z1, z2 = (coef[0] + coef[1] * (a - centre) for a in axle_x)
+        h2, p2 = ((z1 + z2) / 2) ** 2, ((z1 - z2) / 2) ** 2
+        in_phase = h2 / np.maximum(h2 + p2, 1e-300)
+        line = (tz_mean + tz_slope) ** 2
+        heave, pitch = line * in_phase, line * (1 - in_phase)
     parts = {
-        "heave": tz_mean**2,
-        "pitch": tz_slope**2,
+        "heave": heave,
+        "pitch": pitch,
         "roll": rx_mean**2 * r2,
-        "lateral": (ty_mean + ty_slope) ** 2,
+        "lateral": ty_mean**2,
+        "yaw": ty_slope**2,
         "axial": tx**2,
         "torsion": (rx - rx_mean) ** 2 * r2,
         "lateral_bending": ty_bend**2,
         "bending": tz_bend**2,
     }
-    energy = np.stack([np.sum(w[:, None] * parts[k], axis=0) for k in CATEGORIES[:-1]]
-                      + [resid], axis=1)
+    energy = np.stack([np.sum(w[:, None] * parts[k], axis=0) for k in CATEGORIES[:-2]]
+                      + [resid, np.zeros(n_modes)], axis=1)
     return energy / energy.sum(axis=1, keepdims=True)
 
 
-SYMMETRIC = ("heave", "pitch", "axial", "bending")          # motion in the x-z plane
-ANTISYMMETRIC = ("roll", "lateral", "torsion", "lateral_bending")
-
-
-def classify(shares: np.ndarray, kinds=FREE_FREE_KINDS, global_min: float = 0.3) -> list[str]:
-    """Name each mode by its plane and, within it, its dominant elastic category.
-
-    The global categories fall in two planes: x-z (heave, pitch, axial, bending: a frame's
-    hoops swing fore-aft as it bends) and the antisymmetric one (roll, lateral, torsion,
-    lateral bending). The plane with the larger share, if the global categories carry at
-    least ``global_min`` of the motion, names the mode: ``bending``, or ``torsion`` /
-    ``lateral_bending`` whichever is larger. Otherwise (a local mode of a few tubes) it is
-    ``other``; so is a name not in ``kinds``."""
-    index = {c: i for i, c in enumerate(CATEGORIES)}
-    out = []
-    for row in shares:
-        if not np.all(np.isfinite(row)) or row[:-1].sum() < global_min:
-            out.append("other")
-            continue
-        sym = sum(row[index[c]] for c in SYMMETRIC)
-        anti = sum(row[index[c]] for c in ANTISYMMETRIC)
-        if sym >= anti:
-            name = "bending"
-        else:
-            name = ("torsion" if row[index["torsion"]] >= row[index["lateral_bending"]]
-                    else "lateral_bending")
-        out.append(name if name in kinds else "other")
+def with_unsprung(shares: np.ndarray, carried: np.ndarray) -> np.ndarray:
+    """The shares of a mode of the whole car: the chassis's scaled by ``carried`` (n_modes,
+    the chassis's and what rides on it's share of the kinetic energy), ``unsprung`` the
+    rest."""
+    out = np.array(shares, dtype=float) * np.asarray(carried, dtype=float)[:, None]
+    out[:, CATEGORIES.index("unsprung")] = 1.0 - np.asarray(carried, dtype=float)
     return out
+
+
+SYMMETRIC = ("heave", "pitch", "axial", "bending")          # motion in the x-z plane
+ANTISYMMETRIC = ("roll", "lateral", "yaw", "torsion", "lateral_bending")
+RIGID = ("heave", "pitch", "roll", "lateral", "yaw", "axial")
+CARRIED_MIN = 0.3     # the chassis's least share of the kinetic energy in a chassis mode
+RIGID_MIN = 0.75      # the rigid categories' least share of the chassis's motion, suspension
+GLOBAL_MIN = 0.3      # the global categories' least share of it, else a local mode
+
+
+def _pct(v: float) -> str:
+    return f"{100 * v:.0f} %"
+
+
+def name_mode(row, kinds=FREE_FREE_KINDS, on_suspension: bool = False,
+              global_min: float = GLOBAL_MIN, rigid_min: float = RIGID_MIN
+              ) -> tuple[str, str]:
+    """The one rule: a mode's name and why, from its shares (a row over ``CATEGORIES``) alone.
+
+    1. On the suspension, the chassis carries less than ``CARRIED_MIN`` of the kinetic energy
+       (``unsprung`` above 1 - CARRIED_MIN): a wheel-hop or suspension-member mode, ``other``.
+    2. On the suspension, the rigid categories (heave, pitch, roll, lateral, yaw, axial) carry
+       ``rigid_min`` of the chassis's motion: the chassis moves as a rigid body on its springs,
+       a suspension mode named by its plane (Milliken, RCVD 16.2): ``roll`` (roll and lateral,
+       which a pinned car couples through its roll centre) if at least the pitch plane (heave
+       and pitch) and fore-aft and yaw; else the larger of ``heave`` and ``pitch`` (split about
+       the axles: the centre of oscillation outside or between them) if the pitch plane is at
+       least fore-aft and yaw; else ``other``.
+    3. Otherwise (and always free-free): if the global categories (all but local and
+       unsprung) carry less than ``global_min`` of the chassis's motion, a local mode of a
+       few tubes, ``other``. Else the plane with the larger share names it: x-z (heave, pitch,
+       axial, bending: a frame's hoops swing fore-aft as it bends) is ``bending``; the
+       antisymmetric one (roll, lateral, yaw, torsion, lateral bending) ``torsion`` or
+       ``lateral_bending``, whichever is larger.
+
+    A name not in ``kinds`` is ``other``."""
+    row = np.asarray(row, dtype=float)
+    s = dict(zip(CATEGORIES, row))
+    if not np.all(np.isfinite(row)):
+        return "other", "no cross-sections to fit"
+    unsprung = s["unsprung"]
+    chassis = max(1.0 - unsprung, 1e-300)
+
+    def named(name: str, why: str) -> tuple[str, str]:
+        if name not in kinds:
+            return "other", why + f" ({name.replace('_', ' ')} not among the kinds named)"
+        return name, why
+    if on_suspension and 1.0 - unsprung < CARRIED_MIN:
+        return "other", (f"wheels and suspension members carry {_pct(unsprung)} of the "
+                         f"kinetic energy, the chassis {_pct(1 - unsprung)} (< "
+                         f"{_pct(CARRIED_MIN)}): a wheel or suspension-member mode")
+    rigid = sum(s[c] for c in RIGID) / chassis
+    if on_suspension and rigid >= rigid_min:
+        roll, plane, fore = s["roll"] + s["lateral"], s["heave"] + s["pitch"], \
+            s["axial"] + s["yaw"]
+        why = (f"rigid chassis motion, {_pct(rigid)} of the chassis's: roll + lateral "
+               f"{_pct(roll)}, heave + pitch {_pct(plane)}, fore-aft + yaw {_pct(fore)}")
+        if roll >= max(plane, fore):
+            return named("roll", why)
+        if plane >= fore:
+            name = "pitch" if s["pitch"] >= s["heave"] else "heave"
+            return named(name, why + f"; pitch {_pct(s['pitch'])} vs heave {_pct(s['heave'])}"
+                         " (about the axles)")
+        return named("other", why)
+    local = s["local"] / chassis
+    if 1.0 - local < global_min:
+        return "other", (f"local {_pct(s['local'])}: the global motions carry "
+                         f"{_pct(1 - local)} of the chassis's (< {_pct(global_min)})")
+    sym = sum(s[c] for c in SYMMETRIC)
+    anti = sum(s[c] for c in ANTISYMMETRIC)
+    lead = (f"elastic (rigid motion {_pct(rigid)} < {_pct(rigid_min)}); " if on_suspension
+            else "")
+    if sym >= anti:
+        return named("bending", lead + f"x-z plane {_pct(sym)} (heave, pitch, axial, "
+                     f"bending) >= antisymmetric {_pct(anti)}")
+    name = "torsion" if s["torsion"] >= s["lateral_bending"] else "lateral_bending"
+    return named(name, lead + f"antisymmetric {_pct(anti)} > x-z plane {_pct(sym)}; torsion "
+                 f"{_pct(s['torsion'])} vs lateral bending {_pct(s['lateral_bending'])}")
+
+
+def name_modes(shares: np.ndarray, kinds=FREE_FREE_KINDS, on_suspension: bool = False
+               ) -> tuple[list[str], list[str]]:
+    """:func:`name_mode` of every row: (names, reasons)."""
+    named = [name_mode(row, kinds, on_suspension) for row in np.atleast_2d(shares)]
+    return [n for n, _ in named], [w for _, w in named]
+
+
+def classify(shares: np.ndarray, kinds=FREE_FREE_KINDS, global_min: float = GLOBAL_MIN
+             ) -> list[str]:
+    """Names of free-free modes by :func:`name_mode` (rule 3)."""
+    return [name_mode(row, kinds, False, global_min)[0] for row in np.atleast_2d(shares)]
 
 
 def first_of_each(kinds: list[str], frequencies: np.ndarray, wanted
@@ -157,39 +254,15 @@ def rigid_fit(xyz: np.ndarray, u: np.ndarray):
     return sol[:3], sol[3:], quality, c
 
 
-def classify_on_suspension(xyz: np.ndarray, u: np.ndarray, shares: np.ndarray,
-                           axle_x: tuple[float, float], rigid_min: float = 0.8) -> list[str]:
-    """Names for the modes of a chassis on its suspension (thesis 5.2.2).
-
-    A mode in which the chassis moves as a rigid body (a rigid fit explains ``rigid_min`` of
-    its motion) is a suspension mode: in the roll plane (lateral and roll, which a pinned car
-    couples through its roll centre) it is ``roll``; in the pitch plane it is ``pitch`` if its
-    centre of oscillation lies between the axles and ``heave`` if outside (Milliken, RCVD
-    16.2: bounce and pitch centres). Other modes are interaction modes named as free-free
-    ones (torsion, lateral bending, bending)."""
-    t, theta, quality, c = rigid_fit(xyz, u)
-    r = xyz - c
-    rho = np.sqrt([np.mean(r[:, 1] ** 2 + r[:, 2] ** 2), np.mean(r[:, 0] ** 2 + r[:, 2] ** 2),
-                   np.mean(r[:, 0] ** 2 + r[:, 1] ** 2)])
-    elastic = classify(shares, FREE_FREE_KINDS)
-    lo, hi = sorted(axle_x)
-    kinds = []
-    for k in range(u.shape[2]):
-        if quality[k] < rigid_min:
-            kinds.append(elastic[k])
-            continue
-        pitch_plane = t[2, k] ** 2 + (theta[1, k] * rho[1]) ** 2
-        roll_plane = t[1, k] ** 2 + (theta[0, k] * rho[0]) ** 2
-        other = t[0, k] ** 2 + (theta[2, k] * rho[2]) ** 2
-        if roll_plane >= max(pitch_plane, other):
-            kinds.append("roll")
-        elif pitch_plane >= other:
-            # u_z(x) = t_z - theta_y (x - c_x): the centre where it vanishes
-            if abs(theta[1, k]) * (hi - lo) < 1e-3 * abs(t[2, k]):
-                kinds.append("heave")
-            else:
-                centre = c[0] + t[2, k] / theta[1, k]
-                kinds.append("pitch" if lo <= centre <= hi else "heave")
-        else:
-            kinds.append("other")
-    return kinds
+def classify_on_suspension(xyz: np.ndarray, u: np.ndarray, shares: np.ndarray | None,
+                           axle_x: tuple[float, float], rigid_min: float = RIGID_MIN,
+                           carried: np.ndarray | None = None) -> list[str]:
+    """Names for the modes of a chassis on its suspension (thesis 5.2.2) by :func:`name_mode`
+    (rules 1 and 2 before 3), the shares taken with heave and pitch split about the axles
+    (``shares`` without that split are recomputed from ``xyz`` and ``u``); ``carried`` the
+    chassis's share of each mode's kinetic energy (rule 1; all of it if not given)."""
+    shares = mode_shares(xyz, u, axle_x=axle_x)
+    if carried is not None:
+        shares = with_unsprung(shares, carried)
+    return [name_mode(row, SUSPENSION_KINDS + ("other",), True, rigid_min=rigid_min)[0]
+            for row in shares]

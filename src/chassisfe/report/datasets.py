@@ -32,6 +32,8 @@ def modal_dataset(study) -> xr.Dataset:
                 "category": list(CATEGORIES)},
         attrs={"vehicle": study.name, "variant": study.variant, "mass_kg": study.mass_kg,
                "units": "SI (m, kg, s); shapes normalised to a largest translation of 1",
+               # the shares' rule (fe/classify.name_mode): on the suspension or free-free
+               "on_suspension": int(hasattr(study, "closed_form_hz")),
                "axes": "SAE J670: x forward, y right, z down"},
     )
     return ds
