@@ -308,9 +308,10 @@ def plausibility_events(vm: VehicleMBD, ds: xr.Dataset) -> list[Event]:
             events.append(Event("suspension_locked", float(t[dynamic][i]), c,
                                 f"{pickups[idx[k]]}'s load changed by {worst / 1e3:.3g} kN, "
                                 f"the spring-damper's force by {spring:.0f} N: the corner "
-                                f"fights on its links instead of moving on its spring (a "
-                                f"constraint held twice: e.g. a toe link against a ground "
-                                f"node holding the upright's yaw)"))
+                                f"fights on its links instead of moving on its spring "
+                                f"(something holds it twice: a toe link against a ground "
+                                f"node holding the upright's yaw, ground paths that change "
+                                f"the track)"))
     return events
 
 
