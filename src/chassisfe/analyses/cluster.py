@@ -39,6 +39,71 @@ def check_workers(n, option: str = "--workers") -> int:
     return n
 
 
+def local_cluster(workers: int):
+    """The embedded Dask cluster (``workers`` processes of one thread each), quiet: no
+    dashboard, the workers' logs silenced (a task's failure comes back as its result; an
+    interrupt's cancellations and the nanny's "killing" are not news), the statistical profiler
+    off (the tasks are long pure computation), and no "port 8787 is already in use" when
+    another cluster runs (the scheduler's HTTP server then takes any free port)."""
+    import logging
+    import warnings
+
+    import dask
+    from dask.distributed import LocalCluster
+
+    dask.config.set({"distributed.worker.profile.enabled": False})
+    n = check_workers(workers)
+    # quiet while it starts: an interrupt then has the nannies log "failed to start" with
+    # their tracebacks; a cluster that truly cannot start raises all the same
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="Port .* is already in use")
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=logging.CRITICAL)
+    except KeyboardInterrupt:
+        abandon_cluster()
+        raise
+    logging.getLogger("distributed").setLevel(logging.WARNING)
+    return cluster
+
+
+def close_cluster(client, cluster) -> None:
+    """Close the client and the embedded cluster (either may be None); interrupted or failing
+    as it closes, its workers are stopped by :func:`abandon_cluster` instead."""
+    try:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+    except (Exception, KeyboardInterrupt):
+        abandon_cluster()
+
+
+def abandon_cluster() -> None:
+    """After Ctrl-C while an embedded cluster starts or stops: its worker processes terminated
+    and distributed's own exit hook dropped (on a half-started cluster it fails with a
+    traceback, ``AssertionError: Status.init``), its loggers silenced: one line, no worker
+    left (tests/test_interrupt_dask.py)."""
+    import atexit
+    import logging
+    import multiprocessing
+
+    # and asyncio's "Task exception was never retrieved" for the nannies' unfinished start
+    for name in ("distributed", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+    for child in multiprocessing.active_children():
+        child.terminate()
+    for child in multiprocessing.active_children():
+        child.join(timeout=5)
+    try:
+        from distributed.deploy import spec
+
+        atexit.unregister(spec.close_clusters)
+    except (ImportError, AttributeError):
+        pass
+
+
 def parse_scheduler(address: str, option: str = "--scheduler") -> tuple[str, str, int]:
     """(the address as Dask takes it, host, port) of ``tcp://host:port`` or ``host:port``;
     a one-line InputError otherwise."""

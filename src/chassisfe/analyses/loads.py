@@ -36,7 +36,7 @@ from ..fe.solvers import one_blas_thread
 from ..model.loadcases import STANDARD_STATES, LoadCase
 from ..model.vehicle import Vehicle
 from . import chassis_loads, quasi_static
-from .cluster import check_scheduler, check_workers, connect, worker_restarts
+from .cluster import check_scheduler, close_cluster, connect, local_cluster, worker_restarts
 from .distill import Distilled, distill
 from .registry import MANOEUVRES, ManoeuvreSpec, lookup, register
 
@@ -240,20 +240,19 @@ def run_batch(vehicle: Vehicle, tasks: list[Task], n_workers: int = 2,
     (``analyses/cluster.connect``: a one-line InputError when none answers);
     ``progress(result, done, total)`` after each finished task. Results in task order, each
     with the number of times a worker died under it (``restarts``)."""
-    from dask.distributed import Client, LocalCluster, as_completed
+    from dask.distributed import Client, as_completed
 
     # distributed logs every connection at INFO through its own logger: keep to warnings
     # (as analyses/pareto.dask_client)
     if logging.getLogger("distributed").getEffectiveLevel() < logging.WARNING:
         logging.getLogger("distributed").setLevel(logging.WARNING)
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=int(check_workers(n_workers)), threads_per_worker=1,
-                               processes=True, dashboard_address=None,
-                               silence_logs=logging.WARNING)
-        client = Client(cluster)
-    else:
-        cluster, client = None, connect(scheduler)
+    cluster = client = None
     try:
+        if scheduler is None:
+            cluster = local_cluster(int(n_workers))
+            client = Client(cluster)
+        else:
+            client = connect(scheduler)
         # the vehicle (0.1 MB pickled for the example) goes with every task rather than
         # scattered once: scattered data dies with the worker holding it and every task after
         # fails, while a task that carries its inputs is simply run again on another worker
@@ -274,10 +273,12 @@ def run_batch(vehicle: Vehicle, tasks: list[Task], n_workers: int = 2,
             if progress is not None:
                 progress(res, done, len(tasks))
         return out
+    except KeyboardInterrupt:
+        # the nanny's "still alive, killing" as the workers are stopped is not news
+        logging.getLogger("distributed").setLevel(logging.CRITICAL)
+        raise
     finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        close_cluster(client, cluster)
 
 
 # --- the result ------------------------------------------------------------------------------

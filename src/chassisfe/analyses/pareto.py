@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..fe.solvers import one_blas_thread
-from .cluster import check_workers, connect
+from .cluster import connect, local_cluster
 from .sizing import SizingModel
 from .sizing_tubes import x_of
 
@@ -43,8 +43,7 @@ def evaluate_batch(model: SizingModel, indices: np.ndarray, panels=None) -> np.n
 @contextlib.contextmanager
 def dask_client(scheduler: str | None = None, workers: int = 2):
     """A Dask client on ``scheduler`` or on an embedded LocalCluster of ``workers``."""
-    import dask
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
     # distributed logs every connection at INFO through its own logger: keep to warnings
     logging.getLogger("distributed").setLevel(logging.WARNING)
@@ -55,12 +54,7 @@ def dask_client(scheduler: str | None = None, workers: int = 2):
         finally:
             client.close()
         return
-    # the workers' statistical profiler samples every thread each 10 ms: off, the tasks are
-    # long and pure computation
-    dask.config.set({"distributed.worker.profile.enabled": False})
-    cluster = LocalCluster(n_workers=check_workers(workers), threads_per_worker=1,
-                           processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    cluster = local_cluster(workers)
     client = Client(cluster)
     try:
         yield client
