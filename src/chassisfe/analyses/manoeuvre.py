@@ -145,9 +145,39 @@ class ManoeuvreResult:
                                                  for c, v in s.reactions.items()}},
             "phases": r.phase_table(),
         }
+        bare = settle_without_occupants(self.vehicle_mbd)
+        if bare is not None:
+            out["settle_without_occupants"] = bare
         out.update(r.manoeuvre.summary(r))
         out["events"] = [e.as_dict() for e in r.events]
         return out
+
+
+def settle_without_occupants(vm) -> dict | None:
+    """Eqs. 6.2/6.3 for the same car without its occupants, the configuration of the thesis's
+    gravity check (Table 6.4: no driver or engine, 6.1), from the run's own model: mass and
+    centre of mass of the chassis and the suspension bodies, the wheel loads F_z1 = m g a_2 /
+    (2 l) at each front ground node and F_z2 = m g a_1 / (2 l) at each rear one (N, a_1, a_2
+    the centre of mass's distances to the front and rear ground nodes' mean x, l = a_1 + a_2).
+    None for a car without occupants (its own settle is that configuration), without a model,
+    or without gravity."""
+    if vm is None or not getattr(vm, "occupants", None):
+        return None
+    gravity = float(np.linalg.norm(vm.options.gravity))
+    if gravity <= 0:
+        return None
+    parts = list(vm.layout.bodies.values())
+    m = np.array([vm.chassis_mass] + [b.mass for b in parts])
+    com = np.average(np.array([vm.origin] + [b.com for b in parts]), axis=0, weights=m)
+    s = vm.fe.suspension
+    x = {a: float(np.mean([vm.ground[c.name].xyz[0] for c in s.axle_corners(a)]))
+         for a in ("front", "rear")}
+    a1, a2 = x["front"] - com[0], com[0] - x["rear"]
+    w = float(m.sum()) * gravity
+    return {"total_mass_kg": float(m.sum()), "centre_of_mass_m": com.tolist(),
+            "eq_6_2_6_3_n": {c.name: w * (a2 if c.axle == "front" else a1) / (2 * (a1 + a2))
+                             for c in s.corners},
+            "without": sorted(vm.occupants)}
 
 
 def bulkhead_nodes(vehicle: Vehicle) -> tuple[str, ...]:

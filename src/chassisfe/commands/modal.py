@@ -4,33 +4,42 @@ of the chassis on its suspension (Tables 5.1, 5.4); the files of report/modal.py
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import TYPE_CHECKING, Optional
 
 import typer
 
-from ..analyses import suspension_modal
-from ..analyses.modal import run_free_free
-from ..fe.mesh import MeshOptions
 from ..io.outdir import staged_output
-from ..report.interactive import build_report
-from ..report.modal import write_modal, write_suspension_modal
 from ._common import (
     abaqus_option, bounded, console, hardpoints_option, lines_option, load_any, load_source,
     material_option, nodes_option, option_errors, say, select, stations_option, step,
     units_option, user_errors)
 
+if TYPE_CHECKING:
+    from ..fe.mesh import MeshOptions
+
 
 def _suspension_modal(vehicle, modes: int, mesh: MeshOptions, out: Path,
                       occupants: bool = True) -> None:
+    from ..analyses import suspension_modal
+    from ..report.interactive import build_report
+    from ..report.modal import write_suspension_modal
+
     aboard = vehicle.occupants.names if occupants else ()
     with step(f"modes of the chassis on its suspension ({modes}), occupants: "
               f"{', '.join(aboard) or 'none'}"):
         study = suspension_modal.run(vehicle, modes, mesh, occupants=occupants)
+    bare = None
+    if aboard:      # the thesis's model (Table 5.7: no driver, no engine), for the comparison
+        with step(f"the same without {', '.join(aboard)} (the thesis's model)"):
+            bare = suspension_modal.run(vehicle, modes, mesh, occupants=False)
     with step(f"writing {out}"), staged_output(out) as stage:
-        write_suspension_modal(stage, study, aboard)
+        write_suspension_modal(stage, study, aboard, bare)
         build_report(stage, vehicle)
     for kind, (number, freq) in study.first.items():
-        console.print(f"  first {kind.replace('_', ' '):16s} mode {number:2d}  {freq:8.2f} Hz")
+        also = (f"   ({bare.first[kind][1]:.2f} Hz without {', '.join(aboard)})"
+                if bare is not None and kind in bare.first else "")
+        console.print(f"  first {kind.replace('_', ' '):16s} mode {number:2d}  {freq:8.2f} Hz"
+                      + also)
     say(f"  results in {out}")
 
 
@@ -61,6 +70,11 @@ def register(app: typer.Typer) -> None:
         --with-suspension the modes of the chassis on its suspension (heave, pitch, roll and
         the interaction modes) with the vehicle's driver and engine unless --no-occupants;
         CSV, Markdown, NetCDF, VTK and PNG."""
+        from ..analyses.modal import run_free_free
+        from ..fe.mesh import MeshOptions
+        from ..report.interactive import build_report
+        from ..report.modal import write_modal
+
         with user_errors():
             bounded(modes, "--modes")
             with option_errors():

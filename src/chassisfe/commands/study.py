@@ -11,14 +11,8 @@ from typing import Optional
 
 import typer
 
-from ..analyses import suspension_modal
-from ..analyses import twist as twist_analysis
-from ..analyses.modal import run_free_free
-from ..fe.classify import FREE_FREE_KINDS
-from ..fe.mesh import MeshOptions
 from ..io.outdir import staged_output
-from ..report.interactive import build_report
-from ..report.study import write_study
+from ..report.thesis import support
 from ._common import (
     abaqus_option, bounded, hardpoints_option, lines_option, load_any, material_option,
     nodes_option, say, select, stations_option, step, units_option, user_errors)
@@ -54,6 +48,14 @@ def register(app: typer.Typer) -> None:
     ):
         """Twist distribution and free-free modes of every variant (of a vehicle folder, or of
         a bare frame: base and rigid); report.html, tables."""
+        from ..analyses import suspension_modal
+        from ..analyses import twist as twist_analysis
+        from ..analyses.modal import run_free_free
+        from ..fe.classify import FREE_FREE_KINDS
+        from ..fe.mesh import MeshOptions
+        from ..report.interactive import build_report
+        from ..report.study import write_study
+
         with user_errors():
             t0, c0 = time.perf_counter(), time.process_time()
             wall = dict.fromkeys(("load", "twist", "free_free_modes", "suspension_modes"), 0.0)
@@ -89,9 +91,13 @@ def register(app: typer.Typer) -> None:
                 write_study(stage, vehicle, twists, studies, spiders, on_suspension, wall, t0,
                             cpu, c0)
                 build_report(stage, vehicle)
+            spider = {r.variant: r for r in spiders}
             for s, t in zip(studies, twists):
                 first = ", ".join(f"{k.replace('_', ' ')} {s.first[k][1]:.1f} Hz"
                                   for k in FREE_FREE_KINDS if k in s.first)
-                say(f"  {s.variant:15s} {s.mass_kg:6.2f} kg  "
-                              f"{t.stiffness_nm_per_deg:7.0f} N m/deg  {first}")
+                riley = (f", {spider[s.variant].stiffness_nm_per_deg:.0f} "
+                         f"{support('spider', short=True)}" if s.variant in spider else "")
+                say(f"  {s.variant:13s} {s.mass_kg:6.2f} kg  twist "
+                    f"{t.stiffness_nm_per_deg:.0f} N m/deg {support(corner_model, short=True)}"
+                    f"{riley}; {first}")
             say(f"  report: {out / 'report.html'}")

@@ -4,24 +4,25 @@ of report/twist.py."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+from typing import TYPE_CHECKING, Optional
 
-import numpy as np
 import typer
 
-from ..analyses import twist as twist_analysis
 from ..errors import InputError
-from ..fe.mesh import MeshOptions
 from ..io.outdir import staged_output
-from ..report.interactive import build_report
-from ..report.twist import write_twist
+from ..report.thesis import support
 from ._common import (
     abaqus_option, hardpoints_option, lines_option, load_any, material_option, nodes_option,
     option_errors, say, select, stations_option, step, units_option, user_errors)
 
+if TYPE_CHECKING:
+    import numpy as np
+
 
 def parse_loads(text: str) -> np.ndarray:
     """``50:600:50`` (start:stop:step, inclusive) or ``50,100,600`` (N)."""
+    import numpy as np
+
     try:
         if ":" in text:
             a, b, c = (float(v) for v in text.split(":"))
@@ -59,6 +60,11 @@ def register(app: typer.Typer) -> None:
     ):
         """Static twist distribution along the chassis (Table 4.1 loads and supports), of a
         vehicle folder or a bare frame (--nodes/--lines or --abaqus)."""
+        from ..analyses import twist as twist_analysis
+        from ..fe.mesh import MeshOptions
+        from ..report.interactive import build_report
+        from ..report.twist import write_twist
+
         with user_errors():
             load_values = parse_loads(loads)
             with option_errors():
@@ -82,6 +88,9 @@ def register(app: typer.Typer) -> None:
             with step(f"writing {out}"), staged_output(out) as stage:
                 write_twist(stage, result, references)
                 build_report(stage, chosen)
-            say(f"  {result.variant} ({result.suspension}): "
-                          f"{result.stiffness_nm_per_deg:.0f} N m/deg (chassis between the axles), "
-                          f"chassis mass {result.mass_kg:.2f} kg; results in {out}")
+            say(f"  {result.variant}: {result.stiffness_nm_per_deg:.0f} N m/deg "
+                f"{support(result.suspension)} (chassis between the axles), chassis mass "
+                f"{result.mass_kg:.2f} kg; results in {out}")
+            for r in references:
+                say(f"  {r.variant}: {r.stiffness_nm_per_deg:.0f} N m/deg "
+                    f"{support(r.suspension)}")

@@ -10,13 +10,27 @@ from pathlib import Path
 import numpy as np
 import plotly.graph_objects as go
 
-from .page import figure, table
+from .page import VIEW_ASPECT, figure, table
 from .vtk import read_vtk
 
 ISO = np.array([1.0, -1.0, -1.0])       # SAE -> ISO display axes (x forward, y left, z up)
-SCENE = {"aspectmode": "data", "xaxis": {"title": {"text": "x forward (m)"}},
-         "yaxis": {"title": {"text": "y left (m)"}}, "zaxis": {"title": {"text": "z up (m)"}},
-         "camera": {"eye": {"x": -1.3, "y": -1.5, "z": 0.9}}}
+SCENE = {"aspectmode": "data", "xaxis": {"title": {"text": "x forward (m)"}, "nticks": 4},
+         "yaxis": {"title": {"text": "y left (m)"}, "nticks": 4},
+         "zaxis": {"title": {"text": "z up (m)"}, "nticks": 4},
+         "domain": {"x": [0.0, 0.86], "y": [0.0, 1.0]},
+         "camera": {"eye": {"x": -0.75, "y": -1.6, "z": 0.75},
+                    "center": {"x": 0, "y": 0, "z": -0.08}}}
+#: the 3D maps' layout: title top left, legend under it, the colour bar right of the scene
+#: (its title turned along it), the modebar in the top margin: nothing on anything else
+MAP_LAYOUT = {"margin": {"l": 0, "r": 10, "t": 40, "b": 0},
+              "title": {"x": 0.01, "xanchor": "left"},
+              "legend": {"x": 0.01, "y": 1.0, "yanchor": "top", "orientation": "h",
+                         "bgcolor": "rgba(255,255,255,0.7)"}}
+
+
+def colour_bar(title: str) -> dict:
+    return {"title": {"text": title, "side": "right"}, "x": 0.88, "xanchor": "left",
+            "len": 0.85, "y": 0.45, "yanchor": "middle", "thickness": 18}
 
 
 def _rows(path: Path) -> list[dict]:
@@ -62,7 +76,8 @@ def loads_sections(folder: Path, geo: dict | None) -> list[tuple[str, str]]:
                              "%{customdata[1]}<extra></extra>"))
     fig.update_layout(barmode="group", yaxis_title="force on the chassis (N, SAE axes)",
                       title="load envelope over the design cases (bar: smallest to largest)",
-                      height=480, margin={"t": 50})
+                      height=480, margin={"t": 50},
+                      xaxis={"automargin": True, "tickangle": -90})
     sections = [("Load envelope per pickup", figure(fig, "loads-envelope"))]
     if geo is not None:
         index = {n: i for i, n in enumerate(geo["frame"]["names"])}
@@ -75,11 +90,11 @@ def loads_sections(folder: Path, geo: dict | None) -> list[tuple[str, str]]:
         f3 = go.Figure([frame_trace(geo), go.Scatter3d(
             x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="markers", text=shown, name="pickups",
             marker={"size": 4 + 10 * peak / max(peak.max(initial=0), 1e-9), "color": peak,
-                    "colorscale": "Viridis", "colorbar": {"title": {"text": "largest |F_i| (N)"}}},
+                    "colorscale": "Viridis", "colorbar": colour_bar("largest |F_i| (N)")},
             hovertemplate="%{text}: %{marker.color:.0f} N<extra></extra>")])
-        f3.update_layout(scene=SCENE, height=560, margin={"l": 0, "r": 0, "t": 30, "b": 0},
-                         title="largest force component per loaded node over the cases")
-        sections.append(("Load map on the frame", figure(f3, "loads-map")))
+        f3.update_layout(scene=SCENE, **MAP_LAYOUT)
+        f3.update_layout(title_text="largest force component per loaded node over the cases")
+        sections.append(("Load map on the frame", figure(f3, "loads-map", aspect=VIEW_ASPECT)))
     rank = Path(folder) / "ranking.csv"
     if rank.exists():
         rows = _rows(rank)
@@ -100,12 +115,13 @@ def strength_sections(folder: Path) -> list[tuple[str, str]]:
         line={"color": col, "width": 7, "cmin": 0.0, "cmax": 3.0,
               "colorscale": [[0, "#b42318"], [1 / 3, "#f79009"], [0.5, "#fedf89"],
                              [1, "#1a7f37"]],
-              "colorbar": {"title": {"text": "reserve factor (min over the strength cases, "
-                                             "3+ green)"}}},
+              "colorbar": colour_bar("reserve factor (min over the strength cases, 3+ "
+                                     "green)")},
         hoverinfo="skip"))
-    fig.update_layout(scene=SCENE, height=600, margin={"l": 0, "r": 0, "t": 30, "b": 0},
-                      title=f"reserve factor per tube (lowest {rf.min():.3f})")
-    sections = [("Reserve factors on the frame", figure(fig, "strength-map"))]
+    fig.update_layout(scene=SCENE, **MAP_LAYOUT)
+    fig.update_layout(title_text=f"reserve factor per tube (lowest {rf.min():.3f})")
+    sections = [("Reserve factors on the frame",
+                 figure(fig, "strength-map", aspect=VIEW_ASPECT))]
     crit = Path(folder) / "critical.csv"
     if crit.exists():
         rows = sorted(_rows(crit), key=lambda r: float(r["reserve_factor"]))[:20]

@@ -94,10 +94,12 @@ def write_modal(stage: Path, study, extra_summary: dict | None = None,
     write_json(stage / "summary.json", summary)
 
 
-def write_suspension_modal(stage: Path, study, aboard) -> None:
+def write_suspension_modal(stage: Path, study, aboard, without=None) -> None:
     """``chassisfe modal --with-suspension``: the files of :func:`write_modal` for the modes
     on the suspension, with the rigid-chassis closed form (Hz) in modes.md and summary.json,
-    the motion ratios, the occupants ``aboard`` and the wheel rates (N/mm)."""
+    the motion ratios, the occupants ``aboard`` and the wheel rates (N/mm); ``without``: the
+    same car's modes without the occupants (the thesis's model, Table 5.7), their first
+    frequencies in summary.json ``without_occupants`` and a table of modes.md."""
     rows = [[k, f"{study.first[k][1]:.2f}" if k in study.first else "-", f"{f:.2f}"]
             for k, f in study.closed_form_hz.items()]
     text = (f"\nOccupants: {', '.join(aboard) or 'none'} (docs/tyres-and-masses.md).\n"
@@ -128,7 +130,17 @@ def write_suspension_modal(stage: Path, study, aboard) -> None:
                       f"{b.closed_form_about_axis_hz:.2f} about the axis with the unsprung "
                       f"inertia, {study.closed_form_hz['roll']:.2f} about the centre of "
                       "mass"]]))
-    write_modal(stage, study, {"closed_form_hz": study.closed_form_hz, "roll": roll,
+    extra = {}
+    if without is not None:
+        extra["without_occupants"] = {
+            "first_modes_hz": {k: v[1] for k, v in without.first.items()},
+            "mass_kg": without.mass_kg}
+        text += (f"\n## Without {', '.join(aboard)} (the thesis's model, Table 5.7)\n\n"
+                 + markdown(["mode", "with them (Hz)", "without (Hz)"],
+                            [[k, f"{study.first[k][1]:.2f}" if k in study.first else "-",
+                              f"{without.first[k][1]:.2f}" if k in without.first else "-"]
+                             for k in SUSPENSION_KINDS]))
+    write_modal(stage, study, {**extra, "closed_form_hz": study.closed_form_hz, "roll": roll,
                                "motion_ratios": study.motion_ratios,
                                "occupants": list(aboard),
                                "wheel_rates_n_per_mm": {

@@ -15,7 +15,8 @@ import numpy as np
 import xarray as xr
 from scipy.spatial import cKDTree
 
-from .page import data_block, f32, i16
+from ..fe.classify import CATEGORIES, FREE_FREE_KINDS, LABELS, SUSPENSION_KINDS, name_mode
+from .page import VIEW_ASPECT, data_block, f32, i16
 from .vtk import read_vtk, read_vtk_vectors
 
 ISO = np.array([1.0, -1.0, -1.0])       # SAE -> ISO display axes (x forward, y left, z up)
@@ -88,7 +89,9 @@ def mode_data(folder: Path, title: str) -> dict | None:
            "tri": (new[quads][:, [0, 1, 2, 0, 2, 3]].reshape(-1, 3).T.tolist()
                    if len(quads) else None),
            "amplitude": AMPLITUDE * size, "modes": []}
-    cats = [str(c).replace("_", " ") for c in ds["category"].values] if ds is not None else []
+    cats = [str(c) for c in ds["category"].values] if ds is not None else []
+    on_suspension = bool(ds.attrs.get("on_suspension", 0)) if ds is not None else False
+    kinds = SUSPENSION_KINDS + ("other",) if on_suspension else FREE_FREE_KINDS
     numbers = list(ds["mode"].values) if ds is not None else []
     freqs = ds["frequency_hz"].values if ds is not None else []
     share = ds["share"].values if ds is not None else []
@@ -100,8 +103,10 @@ def mode_data(folder: Path, title: str) -> dict | None:
             k = numbers.index(number)
             entry["f"] = round(float(freqs[k]), 4)
             shares = [(c, float(v)) for c, v in zip(cats, share[k]) if np.isfinite(v)]
-            entry["shares"] = [[c, round(v, 3)] for c, v in sorted(shares, key=lambda cs: -cs[1])
-                               if v >= 0.02]
+            entry["shares"] = [[LABELS.get(c, c.replace("_", " ")), round(v, 3)]
+                               for c, v in sorted(shares, key=lambda cs: -cs[1]) if v >= 0.02]
+            if tuple(cats) == CATEGORIES:      # the rule of fe/classify.py, on these shares
+                entry["why"] = name_mode(share[k], kinds, on_suspension)[1]
         out["modes"].append(entry)
     if ds is not None:
         ds.close()
@@ -123,5 +128,6 @@ def mode_section(folders: list[tuple[Path, str]], key: str = "modes") -> str:
         groups.append(f'<optgroup label="{html.escape(data["title"])}">{options}</optgroup>')
     return (f'<div class="controls"><label>mode <select id="{key}-select">{"".join(groups)}'
             f'</select></label></div><div class="info" id="{key}-info"></div>'
-            f'<div id="{key}" class="modeview" data-kind="modes" style="height:600px"></div>'
-            + data_block(f"{key}-data", sets))
+            f'<div id="{key}" class="modeview" data-kind="modes" '
+            f'style="aspect-ratio:{VIEW_ASPECT:g}"></div>'
+            f'<div id="{key}-player"></div>' + data_block(f"{key}-data", sets))

@@ -1,10 +1,13 @@
-"""The one self-contained HTML page of an output folder: plotly.js inline (no CDN, no server:
-the file opens from disk offline), the page's own player script (``player.js``: the mode
-animations and the manoeuvre playback, built in the browser from compact data), tables and
-figures in sections.
+"""The one self-contained HTML page of an output folder: plotly.js inline, once (no CDN, no
+server: the file opens from disk offline), the page's own player script (``player.js``: the
+figures, the mode animations and the manoeuvre playback, built in the browser from compact
+data), tables and figures in sections.
 
-Large arrays travel as base64 of little-endian float32 or int16 (a mode shape scaled to its
-largest component), which keeps a study of 200 modes a few MB.
+Fast to open: the text and tables come first and paint before any script runs; plotly.js and
+the player come last in the body, and the player draws the figures (each a JSON island, not
+an inline script) nearest the screen first, one at a time (player.js ``start``). Large arrays
+travel as base64 of little-endian float32 or int16 (a mode shape scaled to its largest
+component): one shape per mode, whose phases the player computes.
 """
 
 from __future__ import annotations
@@ -27,9 +30,19 @@ h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-to
 table{border-collapse:collapse;margin:.8em 0;font-size:.9em}
 td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}
 td:first-child,th:first-child{text-align:left}
-.diff-pos{color:#1a7f37}.diff-neg{color:#b42318}.note{color:#555;font-size:.9em}
+.diff-pos{color:#1a7f37}.diff-neg{color:#b42318}.not-comparable{color:#777;font-style:italic}.note{color:#555;font-size:.9em}
 .controls{margin:.4em 0}.controls button{margin-right:.3em}.controls select{max-width:100%}
 .info{font-size:.9em;color:#333;margin:.3em 0}
+button.active{font-weight:bold}
+.player{margin:.2em 0 1.2em;padding:0 1.5em}
+.player .buttons{display:flex;gap:.4em;align-items:center;margin-bottom:.2em}
+.player .now{font-variant-numeric:tabular-nums;margin-left:.8em;font-size:.95em}
+.player .track{position:relative;padding-bottom:1.5em}
+.player input[type=range]{width:100%;margin:0;display:block}
+.player .ticks{position:absolute;left:8px;right:8px;top:1.4em;height:1.2em;font-size:.8em;
+color:#555}
+.player .ticks span{position:absolute;transform:translateX(-50%);white-space:nowrap}
+.cf-plot{width:100%}
 """
 
 
@@ -51,12 +64,29 @@ def data_block(key: str, data: dict) -> str:
     return f'<script type="application/json" id="{html.escape(key)}">{text}</script>'
 
 
-def figure(fig: go.Figure, div_id: str, height: int | None = None) -> str:
-    """A plotly figure as a <div> (plotly.js comes once, in the page's head)."""
+def figure(fig: go.Figure, div_id: str, height: int | None = None,
+           aspect: float | None = None) -> str:
+    """A plotly figure as a <div> the player draws (player.js ``drawFigure``) from its JSON
+    island (plotly.js comes once, at the end of the page). ``aspect`` (width / height): the
+    plot keeps that shape at any page width (a 3D view then frames its model the same way),
+    instead of a fixed ``height`` (px)."""
     if height:
         fig.update_layout(height=height)
-    return fig.to_html(full_html=False, include_plotlyjs=False, div_id=div_id,
-                       config={"displaylogo": False, "responsive": True})
+    if aspect:
+        fig.update_layout(height=None, autosize=True)
+        style = f"aspect-ratio:{aspect:g}"
+    else:
+        style = f"height:{int(fig.layout.height or 450)}px"
+    spec = json.loads(fig.to_json())
+    spec["config"] = {"displaylogo": False, "responsive": True}
+    text = json.dumps(spec, separators=(",", ":")).replace("</", "<\\/")
+    return (f'<div id="{html.escape(div_id)}" class="cf-plot" data-kind="figure" '
+            f'style="{style}"></div>'
+            f'<script type="application/json" id="{html.escape(div_id)}-fig">{text}</script>')
+
+
+#: the shape (width / height) of the 3D views
+VIEW_ASPECT = 1.9
 
 
 def table(header: list[str], rows: list[list], classes: list[list[str]] | None = None) -> str:
@@ -84,10 +114,10 @@ def write_page(path: Path, title: str, sections: list[tuple[str, str]],
     for k, (heading, body) in enumerate(sections):
         parts.append(f'<h2 id="s{k}">{html.escape(heading)}</h2>{body}')
     page = ("<!doctype html><html><head><meta charset='utf-8'><title>"
-            f"{html.escape(title)}</title><style>{STYLE}</style>"
-            f"<script>{get_plotlyjs()}</script><script>{PLAYER_JS.read_text()}</script>"
-            "</head><body>" + "\n".join(parts)
-            + "<script>chassisfe.start();</script></body></html>\n")
+            f"{html.escape(title)}</title><style>{STYLE}</style></head><body>"
+            + "\n".join(parts)
+            + f"\n<script>{get_plotlyjs()}</script><script>{PLAYER_JS.read_text()}</script>"
+            "<script>chassisfe.start();</script></body></html>\n")
     Path(path).write_text(page)
     return Path(path)
 

@@ -4,32 +4,32 @@ a factor the reader sets, a time slider synchronised with the springs, tyre load
 pitch and pickup forces; and the chassis deformation as a ParaView time series
 (``paraview/chassis.pvd``, one ``.vtu`` per output time).
 
-The page gets the histories decimated (``FRAMES`` output times for the 3D car, ``POINTS``
-samples for the plots); history.nc keeps everything. Nothing here is physics: the positions
-drawn are the recorded displacements added to the undeformed geometry. The chassis's rigid
-motion (its rotation from roll, pitch and yaw, SAE Z-Y-X, and the translation fitted to the
-recorded nodes) carries the whole frame; the recorded nodes (bulkheads and pickups) add their
-elastic displacement times the factor; a wheel is drawn as a circle at its ground node.
+The page gets the histories decimated (``FRAMES`` output times for the 3D car per window,
+``history_view.POINTS`` samples for the plots); history.nc keeps everything. Nothing here is
+physics: the positions drawn are the recorded displacements added to the undeformed geometry.
+The chassis's rigid motion (its rotation from roll, pitch and yaw, SAE Z-Y-X, and the
+translation fitted to the recorded nodes) carries the whole frame; the recorded nodes
+(bulkheads and pickups) add their elastic displacement times the factor; a wheel is drawn as
+a circle at its ground node.
 3D views use ISO axes (x forward, y left, z up: SAE with y and z flipped).
 """
 
 from __future__ import annotations
 
+import html
 import json
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
-import plotly.graph_objects as go
 import xarray as xr
-from plotly.subplots import make_subplots
 
 from . import thesis
-from .page import compare_cell, data_block, f32, figure, table
+from .history_view import decimate, event_window, history_figure
+from .page import VIEW_ASPECT, compare_cell, data_block, f32, figure, table
 from .vtk import write_pvd, write_vtu
 
 FRAMES = 240
-POINTS = 3000
 #: the deformation factors offered; the page starts at the largest that draws the largest
 #: elastic displacement within 0.1 m
 SCALES = (1, 20, 100, 500)
@@ -70,10 +70,6 @@ def skeleton(names: list[str], members: list[list[str]], recorded: list[str]) ->
                 if mid not in index and other in index and other != node:
                     pairs.add(tuple(sorted((index[node], index[other]))))
     return np.array(sorted(pairs), dtype=int).reshape(-1, 2)
-
-
-def decimate(n: int, most: int) -> np.ndarray:
-    return np.unique(np.round(np.linspace(0, n - 1, min(n, most))).astype(int))
 
 
 def motion(ds, geo: dict) -> dict:
@@ -120,10 +116,28 @@ def bump_ribbon(ds, mo) -> dict | None:
             "y": [float(y.min()) - 0.15, float(y.max()) + 0.15]}
 
 
-def playback_data(ds, geo: dict) -> tuple[dict, dict]:
+def uniform_in_time(t: np.ndarray, t0: float, t1: float, most: int) -> np.ndarray:
+    """Indices of the samples nearest ``most`` times evenly spaced over [t0, t1] (each once):
+    a slider over them is linear in time."""
+    want = np.linspace(t0, t1, most)
+    k = np.clip(np.searchsorted(t, want), 1, len(t) - 1)
+    k = np.where(np.abs(t[k - 1] - want) <= np.abs(t[k] - want), k - 1, k)
+    return np.unique(k)
+
+
+def playback_data(ds, geo: dict, window=None) -> tuple[dict, dict]:
     mo = motion(ds, geo)
     t = ds["time"].values
-    idx = decimate(len(t), FRAMES)
+    whole = uniform_in_time(t, float(t[0]), float(t[-1]), FRAMES)
+    near = uniform_in_time(t, window[0], window[1], FRAMES) if window else whole[:0]
+    idx = np.union1d(whole, near)
+    position = {int(i): k for k, i in enumerate(idx)}
+    views = []
+    if window:
+        views.append({"name": "event", "label": window[2], "t0": window[0], "t1": window[1],
+                      "idx": [position[int(i)] for i in near]})
+    views.append({"name": "whole", "label": "the whole run", "t0": float(t[0]),
+                  "t1": float(t[-1]), "idx": [position[int(i)] for i in whole]})
     # the view follows the car: each frame is drawn about the frame's horizontal centroid
     shift = mo["frame"][idx].mean(axis=1) - mo["frame"][0].mean(axis=0)
     shift[:, 2] = 0.0
@@ -131,9 +145,11 @@ def playback_data(ds, geo: dict) -> tuple[dict, dict]:
     def iso(a):
         return a * ISO
     heading = iso(mo["R"][idx][:, :, 0])
+    yaw = np.unwrap(np.arctan2(mo["R"][:, 1, 0], mo["R"][:, 0, 0]))
     paths = mo["ground"][decimate(len(t), 2 * FRAMES)]
     data = {
-        "t": np.round(t[idx], 5).tolist(),
+        "t": np.round(t[idx], 5).tolist(), "views": views,
+        "yawing": bool(np.ptp(yaw) > np.radians(5.0)),
         "shift": f32(iso(shift)), "n_rec": len(mo["recorded"]),
         "n_frame": len(mo["frame"][0]), "names": mo["recorded"],
         "rigid": f32(iso(mo["rigid"][idx])), "elastic": f32(iso(mo["elastic"][idx])),
@@ -155,47 +171,21 @@ def playback_data(ds, geo: dict) -> tuple[dict, dict]:
     return data, mo
 
 
-def history_figure(ds) -> go.Figure:
-    """Springs, tyre loads, roll and pitch, pickup forces over time (one shared time axis)."""
-    t = ds["time"].values
-    k = decimate(len(t), POINTS)
-    corners = [str(c) for c in ds["corner"].values]
-    wheels = "tyre_fz" in ds
-    rows = ["spring length change (mm, extension +)",
-            "tyre load (N)" + (" F_z, road on tyre" if wheels else ", connector compression +"),
-            "roll, pitch (deg)", "|pickup force| (N)"]
-    fig = make_subplots(rows=4, cols=1, shared_xaxes=True, vertical_spacing=0.04,
-                        subplot_titles=rows)
-    colours = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"]
-    for j, c in enumerate(corners):
-        fig.add_trace(go.Scatter(x=t[k], y=1e3 * ds["spring_dl"].values[k, j], name=f"spring {c}",
-                                 legendgroup="s", line={"color": colours[j % 4]}), 1, 1)
-        load = (-ds["tyre_fz"].values[k, j] if wheels else -ds["tyre_force"].values[k, j])
-        fig.add_trace(go.Scatter(x=t[k], y=load, name=f"tyre {c}", legendgroup="t",
-                                 line={"color": colours[j % 4], "dash": "dot"}), 2, 1)
-    fig.add_trace(go.Scatter(x=t[k], y=np.degrees(ds["roll"].values[k]),
-                             name="roll (+ right side down)"), 3, 1)
-    fig.add_trace(go.Scatter(x=t[k], y=np.degrees(ds["pitch"].values[k]),
-                             name="pitch (+ nose up)"), 3, 1)
-    mag = np.linalg.norm(ds["pickup_force"].values[k], axis=2)
-    for j, p in enumerate(ds["pickup"].values):
-        fig.add_trace(go.Scatter(x=t[k], y=mag[:, j], name=str(p), legendgroup="p",
-                                 line={"width": 1}), 4, 1)
-    for r in range(1, 5):
-        axis = "x" if r == 1 else f"x{r}"
-        fig.add_shape(type="line", xref=axis, yref=f"y{'' if r == 1 else r} domain",
-                      x0=t[0], x1=t[0], y0=0, y1=1, line={"color": "black", "width": 1.5})
-    fig.update_xaxes(title_text="time (s)", row=4, col=1)
-    fig.update_layout(height=1000, margin={"t": 40, "l": 60, "r": 20, "b": 40},
-                      legend={"font": {"size": 10}}, hovermode="x")
-    return fig
-
-
 def gravity_table(summary: dict) -> str:
-    """Our settle's wheel loads beside Eqs. 6.2/6.3 and the thesis's Table 6.4."""
+    """Our settle's wheel loads beside Eqs. 6.2/6.3 and the thesis's Table 6.4, like for like:
+    the thesis's model had no driver or engine (6.1), so a run with them aboard is compared
+    with the same car without them (Eqs. 6.2/6.3 from the run's own model,
+    ``settle_without_occupants``), and its own loads are not compared with the thesis's."""
     s = summary.get("settle", {})
     if not s.get("wheel_load_n"):
         return ""
+    occupants = summary.get("occupants") or []
+    bare = summary.get("settle_without_occupants")
+    who = " and ".join(occupants)
+    header = ["ground node", "ours (N)", "ours by Eqs. 6.2/6.3 (N)", "ours vs Eqs."]
+    if occupants and bare:
+        header.append(f"ours without {who}, Eqs. 6.2/6.3 (N)")
+    header += ["thesis Eqs. 6.2/6.3 (N)", "thesis Abaqus (N)", "ours vs thesis"]
     rows, classes = [], []
     for c in ("LF", "RF", "LR", "RR"):
         if c not in s["wheel_load_n"]:
@@ -203,19 +193,32 @@ def gravity_table(summary: dict) -> str:
         ours = float(s["wheel_load_n"][c])
         eq = float(s["eq_6_2_6_3_n"][c])
         ref = thesis.GRAVITY[c]
-        d, cls = compare_cell(ours, ref["abaqus"])
-        rows.append([f"GROUND-{c}", f"{ours:.2f}", f"{eq:.2f}",
-                     f"{100 * s['relative_error'][c]:+.3f} %", f"{ref['calculated']:.2f}",
-                     f"{ref['abaqus']:.2f}", d])
-        classes.append(["", "", "", "", "", "", cls])
-    occupants = summary.get("occupants") or []
-    note = ("<p class='note'>Table 6.4 is the thesis's model without driver or engine (6.1)"
-            + (f"; this run has {', '.join(occupants)} aboard (total mass "
-               f"{s.get('total_mass_kg', float('nan')):.1f} kg), so its loads differ by their "
-               "weight" if occupants else "") + ".</p>")
-    return table(["ground node", "ours (N)", "ours by Eqs. 6.2/6.3 (N)", "ours vs Eqs.",
-                  "thesis Eqs. 6.2/6.3 (N)", "thesis Abaqus (N)", "ours vs thesis Abaqus"],
-                 rows, classes) + note
+        row = [f"GROUND-{c}", f"{ours:.2f}", f"{eq:.2f}", f"{100 * s['relative_error'][c]:+.3f} %"]
+        if not occupants:
+            d, cls = compare_cell(ours, ref["abaqus"])             # Abaqus against ours
+        elif bare:
+            mine = float(bare["eq_6_2_6_3_n"][c])
+            row.append(f"{mine:.2f}")
+            d, cls = compare_cell(mine, ref["calculated"])         # Eqs. against Eqs.
+        else:
+            d, cls = f"not comparable: {who} aboard", "not-comparable"
+        rows.append(row + [f"{ref['calculated']:.2f}", f"{ref['abaqus']:.2f}", d])
+        classes.append([""] * (len(row) + 2) + [cls])
+    mass = s.get("total_mass_kg", float("nan"))
+    if not occupants:
+        note = (f"Like for like: no driver or engine, as Table 6.4's model (6.1); ours "
+                f"{mass:.1f} kg against the thesis's {thesis.GRAVITY_MASS_KG:.1f} kg "
+                "(its four calculated loads). Ours vs thesis: our settle against its Abaqus.")
+    elif bare:
+        note = (f"This run has {who} aboard ({mass:.1f} kg in all); Table 6.4's model had "
+                f"neither (6.1). Ours vs thesis compares like for like: the same car without "
+                f"them, {bare['total_mass_kg']:.1f} kg (Eqs. 6.2/6.3 from this run's model), "
+                f"against the thesis's Eqs. 6.2/6.3 ({thesis.GRAVITY_MASS_KG:.1f} kg).")
+    else:
+        note = (f"Not comparable: this run has {who} aboard ({mass:.1f} kg), Table 6.4's "
+                "model had neither (6.1); a run with <code>--no-occupants</code> is its "
+                "configuration.")
+    return table(header, rows, classes) + f"<p class='note'>{note}</p>"
 
 
 def write_series(folder: Path, ds, mo: dict) -> Path:
@@ -267,22 +270,30 @@ def manoeuvre_section(folder: Path, geo: dict | None, key: str = "play") -> list
     if geo is None or not geo.get("corners"):
         sections.append(("Playback", "<p class='note'>no geometry.json in this folder: "
                          "rebuild with <code>chassisfe report DIR --vehicle EXAMPLE</code> to "
-                         "draw the car.</p>" + figure(history_figure(ds), f"{key}-hist")))
+                         "draw the car.</p>"
+                         + figure(history_figure(ds, None, event_window(ds, summary)),
+                                  f"{key}-hist")))
         return sections
-    data, mo = playback_data(ds, geo)
+    window = event_window(ds, summary)
+    data, mo = playback_data(ds, geo, window)
     pvd = write_series(folder, ds, mo)
     buttons = "".join(f'<button data-scale="{s}">{s}x</button>' for s in SCALES)
+    views = "".join(f'<button data-view="{v["name"]}">{html.escape(v["label"])} '
+                    f'({v["t0"]:.2f}-{v["t1"]:.2f} s)</button>' for v in data["views"])
     body = (f"<p class='note'>The frame moves with the chassis's rigid motion; the recorded "
             f"nodes (bulkheads and pickups, joined as in the frame) add their elastic "
             f"displacement times the factor (largest {data['peak_elastic_mm']:.3f} mm). "
-            f"{len(data['t'])} of {ds.sizes['time']} output times; every one is in "
-            "history.nc. The view follows the car; wheels are drawn at their ground nodes. "
-            "The slider also moves the line on the plots below.</p>"
+            f"{len(data['t'])} of {ds.sizes['time']} output times, evenly spaced in time over "
+            "the window shown; every one is in history.nc. The view follows the car; wheels "
+            "are drawn at their ground nodes. The slider also moves the line on the plots "
+            "below; the window buttons set both.</p>"
+            f'<div class="controls" id="{key}-views">window: {views}</div>'
             f'<div class="controls" id="{key}-scales">elastic deformation x {buttons}'
             f' <span id="{key}-scale-now"></span></div>'
             f'<div id="{key}" class="playback" data-kind="playback" data-hist="{key}-hist"'
-            ' style="height:620px"></div>' + data_block(f"{key}-data", data)
-            + figure(history_figure(ds), f"{key}-hist")
+            f' style="aspect-ratio:{VIEW_ASPECT:g}"></div><div id="{key}-player"></div>'
+            + data_block(f"{key}-data", data)
+            + figure(history_figure(ds, geo, window), f"{key}-hist")
             + f"<p class='note'>ParaView: open <code>{pvd.relative_to(folder)}</code> "
             "(one file per output time above), Warp By Vector with <code>displacement"
             "</code> (factor 1) for the motion.</p>")

@@ -1,8 +1,19 @@
-/* chassisfe report player: animated mode shapes and manoeuvre playback as plotly animation
-   frames (play/pause and a slider), built in the browser from the page's compact data. */
+/* chassisfe report player: the page's figures, the animated mode shapes and the manoeuvre
+   playback, built in the browser from the page's compact data (report/page.py).
+
+   Everything is drawn after the page has painted: plotly.js and this script come last in the
+   body, and start() draws the plots one by one, those nearest the screen first, yielding to
+   the browser between them so that the page scrolls and answers clicks while the rest draw.
+   performance marks: "chassisfe-first-screen" (the plots of the first screen drawn) and
+   "chassisfe-interactive" (every plot drawn; window.chassisfe.ready then true).
+
+   The 3D viewers step through their states themselves (no plotly animation frames): a mode's
+   shape at a phase (degrees) and the car at a time are computed from one shape per mode and
+   from the recorded motion when shown; an HTML range input linear in phase or time, Play and
+   Pause. */
 window.chassisfe = (function () {
   "use strict";
-  const STILL = {frame: {duration: 0, redraw: true}, transition: {duration: 0}, mode: "immediate"};
+  const CONFIG = {displaylogo: false, responsive: true};
 
   function decode(b64, type) {
     const bin = atob(b64), bytes = new Uint8Array(bin.length);
@@ -30,122 +41,212 @@ window.chassisfe = (function () {
     return polyline(P, idx);
   }
 
-  function axes(P, pad) {
-    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-    for (let i = 0; i < P.length; i += 3)
-      for (let a = 0; a < 3; a++) { lo[a] = Math.min(lo[a], P[i + a]); hi[a] = Math.max(hi[a], P[i + a]); }
-    return box(lo.map(v => v - pad), hi.map(v => v + pad));
+  function bounds(lo, hi, P) {
+    for (let i = 0; i + 2 < P.length; i += 3)
+      for (let a = 0; a < 3; a++) {
+        const v = P[i + a];
+        if (v === null || !isFinite(v)) continue;
+        lo[a] = Math.min(lo[a], v); hi[a] = Math.max(hi[a], v);
+      }
   }
 
+  /* a scene that holds lo..hi to scale, axis titles in ISO axes */
   function box(lo, hi) {
     const span = [0, 1, 2].map(a => hi[a] - lo[a]), m = Math.max(...span);
     const title = ["x forward (m)", "y left (m)", "z up (m)"];
     const scene = {aspectmode: "manual",
       aspectratio: {x: span[0] / m, y: span[1] / m, z: span[2] / m}};
     ["xaxis", "yaxis", "zaxis"].forEach((k, a) => {
-      scene[k] = {range: [lo[a], hi[a]], autorange: false, title: {text: title[a]}};
+      scene[k] = {range: [lo[a], hi[a]], autorange: false, title: {text: title[a]},
+                  nticks: 4};
     });
     return scene;
   }
 
-  function controls(names, labels, prefix, duration) {
-    return {
-      sliders: [{active: 0, pad: {t: 40, l: 110}, x: 0, len: 1, currentvalue: {prefix: prefix},
-        steps: names.map((n, i) => ({label: labels[i], method: "animate", args: [[n], STILL]}))}],
-      updatemenus: [{type: "buttons", showactive: false, direction: "left", x: 0, y: 0,
-        xanchor: "left", yanchor: "top", pad: {t: 45, r: 10},
-        buttons: [{label: "Play", method: "skip", args: []},
-                  {label: "Pause", method: "skip", args: []}]}]
-    };
+  /* round tick values over [a, b] */
+  function niceTicks(a, b, most) {
+    const span = b - a;
+    if (!(span > 0)) return [a];
+    const raw = span / most, mag = Math.pow(10, Math.floor(Math.log10(raw)));
+    const step = [1, 2, 2.5, 5, 10].map(f => f * mag).find(s => s >= raw) || 10 * mag;
+    const out = [];
+    for (let v = Math.ceil(a / step - 1e-9) * step; v <= b + 1e-9 * span; v += step) out.push(v);
+    return out;
   }
 
-  /* Play and Pause (buttons of method "skip": handled here): Play runs the frames from the
-     current one and loops until Pause; an interrupted animation's promise is settled here */
-  function looping(gd, names, duration) {
-    if (gd._cfLoop) return;
-    gd._cfLoop = true;
-    gd._cfCurrent = 0;
-    const run = {frame: {duration: duration, redraw: true}, transition: {duration: 0},
-                 mode: "immediate"};
-    function play() {
-      if (!gd._cfPlaying) return;
-      const rest = names.slice(gd._cfCurrent + 1 < names.length ? gd._cfCurrent + 1 : 0);
-      Plotly.animate(gd, rest, run).then(() => {
-        if (gd._cfPlaying) { gd._cfCurrent = -1; play(); }
-      }).catch(() => {});
-    }
-    gd.on("plotly_animatingframe", ev => { gd._cfCurrent = names.indexOf(ev.name); });
-    gd.on("plotly_buttonclicked", ev => {
-      if (ev.button.label === "Play" && !gd._cfPlaying) { gd._cfPlaying = true; play(); }
-      if (ev.button.label === "Pause") {
-        gd._cfPlaying = false;
-        Plotly.animate(gd, [null], {frame: {duration: 0, redraw: false}, mode: "immediate"})
-          .catch(() => {});
+  /* The controls of a 3D viewer, in HTML under the plot: Play, Pause, the value shown, and a
+     range input linear in the value (time or phase) with its ticks. onValue(v) draws. */
+  function stepper(holder, opts) {
+    holder.innerHTML = "";
+    holder.className = "player";
+    const play = document.createElement("button"), pause = document.createElement("button");
+    play.textContent = "Play"; pause.textContent = "Pause";
+    play.className = "play"; pause.className = "pause";
+    const label = document.createElement("span");
+    label.className = "now";
+    const range = document.createElement("input");
+    range.type = "range";
+    const ticks = document.createElement("div");
+    ticks.className = "ticks";
+    const row = document.createElement("div");
+    row.className = "buttons";
+    row.append(play, pause, label);
+    const track = document.createElement("div");
+    track.className = "track";
+    track.append(range, ticks);
+    holder.append(row, track);
+    const state = {playing: false, timer: null, values: [], index: 0};
+
+    function setValues(values, digits, unit, prefix) {
+      state.values = values; state.digits = digits; state.unit = unit; state.prefix = prefix;
+      const a = values[0], b = values[values.length - 1];
+      range.min = a; range.max = b;
+      range.step = "any";
+      ticks.innerHTML = "";
+      const marks = opts.ticks ? opts.ticks(a, b) : niceTicks(a, b, 6);
+      const gap = marks.length > 1 ? marks[1] - marks[0] : 1;
+      const tickDigits = opts.tickDigits !== undefined ? opts.tickDigits :
+        Math.max(0, Math.min(6, Math.ceil(-Math.log10(gap) + 1e-9)));
+      for (const v of marks) {
+        const t = document.createElement("span");
+        t.textContent = Number(v.toFixed(6)).toFixed(tickDigits) + (opts.tickUnit || "");
+        t.style.left = (b > a ? 100 * (v - a) / (b - a) : 0) + "%";
+        ticks.appendChild(t);
       }
-    });
-    gd.on("plotly_sliderstart", () => { gd._cfPlaying = false; });
+    }
+    function nearest(v) {
+      const vals = state.values;
+      let lo = 0, hi = vals.length - 1;
+      while (hi - lo > 1) { const m = (lo + hi) >> 1; if (vals[m] < v) lo = m; else hi = m; }
+      return Math.abs(vals[lo] - v) <= Math.abs(vals[hi] - v) ? lo : hi;
+    }
+    function show(i, fromInput, labelOnly) {
+      state.index = i;
+      const v = state.values[i];
+      if (!fromInput) range.value = v;
+      label.textContent = state.prefix + v.toFixed(state.digits) + state.unit;
+      return labelOnly ? null : opts.onValue(i, v);
+    }
+    function stop() {
+      state.playing = false;
+      if (state.timer) clearTimeout(state.timer);
+      state.timer = null;
+    }
+    function tick() {
+      if (!state.playing) return;
+      const started = performance.now();
+      const next = (state.index + 1) % state.values.length;
+      Promise.resolve(show(next, false)).then(() => {
+        if (!state.playing) return;
+        const wait = Math.max(0, opts.interval - (performance.now() - started));
+        state.timer = setTimeout(tick, wait);
+      });
+    }
+    play.addEventListener("click", () => { if (!state.playing) { state.playing = true; tick(); } });
+    pause.addEventListener("click", stop);
+    range.addEventListener("input", () => { stop(); show(nearest(Number(range.value)), true); });
+    return {setValues: setValues, show: show, stop: stop, state: state, range: range};
+  }
+
+  /* ---- plain figures (report/page.py figure()) ----------------------------------------- */
+  function drawFigure(div) {
+    const spec = readData(div.id + "-fig");
+    return Plotly.newPlot(div, spec.data, spec.layout, Object.assign({}, CONFIG, spec.config));
   }
 
   /* ---- mode shapes ---------------------------------------------------------------- */
-  const PHASES = 16;
+  const PHASE_STEP = 15;                          /* degrees between the shapes drawn */
 
   function modeViewer(div) {
     const sets = readData(div.id + "-data");
     const select = document.getElementById(div.id + "-select");
     const info = document.getElementById(div.id + "-info");
+    const controls = stepper(document.getElementById(div.id + "-player"), {
+      interval: 60, tickDigits: 0, tickUnit: "\u00b0",
+      ticks: () => [0, 90, 180, 270, 360],
+      onValue: (i, phase) => draw(phase)});
+    const phases = [];
+    for (let p = 0; p <= 360; p += PHASE_STEP) phases.push(p);
+    controls.setValues(phases, 0, "\u00b0", "phase ");
     sets.forEach(s => { s.X = decode(s.xyz, "f4"); });
+    let current = null;
+    function shape(phase) {
+      const {set, q} = current, X = set.X;
+      const s = Math.cos(Math.PI * phase / 180) * set.amplitude / 32767;
+      const P = new Float32Array(X.length);
+      for (let i = 0; i < X.length; i++) P[i] = X[i] + s * q[i];
+      return P;
+    }
+    function traces(P) {
+      const set = current.set, out = [polyline(P, set.chassis), polyline(P, set.parts)];
+      if (set.tri) {
+        const n = P.length / 3, x = new Array(n), y = new Array(n), z = new Array(n);
+        for (let i = 0; i < n; i++) { x[i] = P[3 * i]; y[i] = P[3 * i + 1]; z[i] = P[3 * i + 2]; }
+        out.push({x: x, y: y, z: z});
+      } else out.push({x: [], y: [], z: []});
+      return out;
+    }
+    function draw(phase) {
+      if (!current) return null;
+      div._cfPhase = phase;
+      div._cfCurrent = controls.state.index;
+      const t = traces(shape(phase));
+      return Plotly.restyle(div, {x: t.map(d => d.x), y: t.map(d => d.y), z: t.map(d => d.z)},
+                            [0, 1, 2]);
+    }
     function show(value) {
+      controls.stop();
       const [si, mi] = value.split(":").map(Number), set = sets[si], mode = set.modes[mi];
-      const q = decode(mode.u, "i2"), X = set.X, amp = set.amplitude / 32767;
-      const names = [], labels = [], frames = [];
-      for (let f = 0; f < PHASES; f++) {
-        const s = Math.cos(2 * Math.PI * f / PHASES) * amp, P = new Float32Array(X.length);
-        for (let i = 0; i < X.length; i++) P[i] = X[i] + s * q[i];
-        const data = [Object.assign({type: "scatter3d"}, polyline(P, set.chassis)),
-                      Object.assign({type: "scatter3d"}, polyline(P, set.parts)),
-                      set.tri ? {type: "mesh3d", x: Array.from(P.filter((_, i) => i % 3 === 0)),
-                                 y: Array.from(P.filter((_, i) => i % 3 === 1)),
-                                 z: Array.from(P.filter((_, i) => i % 3 === 2))}
-                              : {type: "mesh3d", x: [], y: [], z: []}];
-        names.push("p" + f); labels.push(String(f));
-        frames.push({name: "p" + f, data: data, traces: [0, 1, 2]});
-      }
-      const base = frames[0].data;
-      const traces = [
-        Object.assign({}, base[0], {mode: "lines", name: "chassis", line: {color: "#1f4e9c", width: 3}}),
-        Object.assign({}, base[1], {mode: "lines", name: "suspension", line: {color: "#e07b00", width: 3}}),
-        Object.assign({}, base[2], {i: set.tri ? set.tri[0] : [], j: set.tri ? set.tri[1] : [],
+      current = {set: set, mode: mode, q: decode(mode.u, "i2")};
+      const X = set.X, t = traces(shape(0));
+      const data = [
+        Object.assign({type: "scatter3d", mode: "lines", name: "chassis",
+          line: {color: "#1f4e9c", width: 3}}, t[0]),
+        Object.assign({type: "scatter3d", mode: "lines", name: "suspension",
+          line: {color: "#e07b00", width: 3}, showlegend: set.parts.length > 0}, t[1]),
+        Object.assign({type: "mesh3d", i: set.tri ? set.tri[0] : [], j: set.tri ? set.tri[1] : [],
           k: set.tri ? set.tri[2] : [], color: "#8fb8de", opacity: 0.55, name: "panels",
-          showlegend: !!set.tri, flatshading: true}),
+          showlegend: !!set.tri, flatshading: true}, t[2]),
         Object.assign({type: "scatter3d", mode: "lines", name: "undeformed",
           line: {color: "#bbbbbb", width: 1}}, polyline(X, set.chassis.concat([-1], set.parts)))];
+      const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+      bounds(lo, hi, X);
+      const pad = set.amplitude * 1.1;
       const title = set.title + ": mode " + mode.n + ", " + mode.kind +
         (mode.f !== undefined ? ", " + mode.f.toFixed(2) + " Hz" : "");
-      const layout = Object.assign({title: {text: title}, margin: {l: 0, r: 0, t: 40, b: 90},
-        scene: axes(X, set.amplitude * 1.2), showlegend: true, legend: {x: 0, y: 1}},
-        controls(names, labels, "phase ", 40));
-      if (div._fullLayout && div._fullLayout.scene) layout.scene.camera = div._fullLayout.scene.camera;
-      else layout.scene.camera = {eye: {x: -1.05, y: -1.2, z: 0.65}};
-      div._cfNames = names;
-      Plotly.newPlot(div, {data: traces, layout: layout, frames: frames,
-        config: {displaylogo: false, responsive: true}}).then(() => looping(div, names, 40));
-      info.textContent = title + ". Classifier shares: " +
-        (mode.shares || []).map(s => s[0] + " " + (100 * s[1]).toFixed(0) + " %").join(", ");
+      const layout = {title: {text: title, x: 0.01, xanchor: "left", y: 0.985, yanchor: "top",
+                              font: {size: 14}},
+        margin: {l: 0, r: 0, t: 34, b: 0}, scene: box(lo.map(v => v - pad), hi.map(v => v + pad)),
+        showlegend: true, modebar: {orientation: "v"},
+        legend: {orientation: "h", x: 0.01, y: 0.94, yanchor: "top",
+                 bgcolor: "rgba(255,255,255,0.7)"}};
+      layout.scene.camera = div._fullLayout && div._fullLayout.scene ?
+        div._fullLayout.scene.camera : {eye: {x: -0.45, y: -1.0, z: 0.4},
+                                        center: {x: 0, y: 0, z: -0.1}};
+      info.textContent = "Shares of its motion: " +
+        (mode.shares || []).map(s => s[0] + " " + (100 * s[1]).toFixed(0) + " %").join(", ") +
+        (mode.why ? ". Named " + mode.kind + " by one rule on these shares: " + mode.why + "." : "");
+      div._cfPhase = 0;
+      div._cfCurrent = 0;
+      return Plotly.react(div, data, layout, CONFIG).then(() => controls.show(0, false, true));
     }
-    select.addEventListener("change", () => { div._cfLoop = false; div._cfPlaying = false; show(select.value); });
-    show(select.value);
+    select.addEventListener("change", () => show(select.value));
+    div._cfControls = controls;
+    return show(select.value);
   }
 
   /* ---- manoeuvre playback ---------------------------------------------------------- */
   function playback(div) {
     const d = readData(div.id + "-data");
     const hist = document.getElementById(div.dataset.hist);
-    const nt = d.t.length, nr = d.n_rec, nf = d.n_frame, nc = d.corners.length;
+    const nr = d.n_rec, nf = d.n_frame, nc = d.corners.length;
     const rigid = decode(d.rigid), elastic = decode(d.elastic), frame = decode(d.frame);
     const ground = decode(d.ground), wheel = decode(d.wheel), heading = decode(d.heading);
     const shift = decode(d.shift), paths = decode(d.paths);
-    let scale = d.scale;
-    const names = d.t.map((_, i) => "t" + i);
+    let scale = d.scale, view = d.views[0], idx = view.idx;
+    const now = document.getElementById(div.id + "-scale-now");
+    const controls = stepper(document.getElementById(div.id + "-player"), {
+      interval: 40, onValue: (k, t) => draw(idx[k])});
 
     function frameData(i) {
       const sx = shift[3 * i], sy = shift[3 * i + 1], sz = shift[3 * i + 2];
@@ -154,9 +255,10 @@ window.chassisfe = (function () {
         const o = 3 * (i * nf + n);
         F[3 * n] = frame[o] - sx; F[3 * n + 1] = frame[o + 1] - sy; F[3 * n + 2] = frame[o + 2] - sz;
       }
+      const s3 = [sx, sy, sz];
       for (let n = 0; n < nr; n++) for (let a = 0; a < 3; a++) {
         const o = 3 * (i * nr + n) + a;
-        P[3 * n + a] = rigid[o] + scale * elastic[o] - [sx, sy, sz][a];
+        P[3 * n + a] = rigid[o] + scale * elastic[o] - s3[a];
       }
       /* wheels: circles in the plane of the chassis heading and z, at the ground nodes */
       const wx = [], wy = [], wz = [], gx = [], gy = [], gz = [];
@@ -181,90 +283,158 @@ window.chassisfe = (function () {
         }
         px.push(null); py.push(null); pz.push(null);
       }
-      const data = [
-        Object.assign({type: "scatter3d"}, pairs(F, d.frame_lines)),
-        Object.assign({type: "scatter3d"}, pairs(P, d.skeleton)),
-        {type: "scatter3d", x: wx, y: wy, z: wz},
-        {type: "scatter3d", x: gx, y: gy, z: gz},
-        {type: "scatter3d", x: px, y: py, z: pz}];
+      const data = [pairs(F, d.frame_lines), pairs(P, d.skeleton), {x: wx, y: wy, z: wz},
+                    {x: gx, y: gy, z: gz}, {x: px, y: py, z: pz}];
       if (d.bump) {
         const bx = [], by = [], bz = [];
         d.bump.x.forEach((x, k) => {
           for (const y of d.bump.y) { bx.push(x - sx); by.push(y - sy); bz.push(d.bump.z[k] - sz); }
         });
-        data.push({type: "mesh3d", x: bx, y: by, z: bz});
+        data.push({x: bx, y: by, z: bz});
       }
       return data;
     }
 
-    function frames() {
-      return names.map((n, i) => ({name: n, data: frameData(i), traces: data0.map((_, k) => k),
-        layout: {title: {text: title + " at t = " + d.t[i].toFixed(3) + " s"}}}));
+    /* a box about the car over the view's times (the view follows the car): it fills the
+       plot; a turn's box is square in plan so that the car fits at any heading */
+    function sceneFor(v) {
+      const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+      const step = Math.max(1, Math.floor(v.idx.length / 24));
+      for (let k = 0; k < v.idx.length; k += step) {
+        const f = frameData(v.idx[k]);
+        [f[0], f[2], f[3]].forEach(tr => bounds(lo, hi,
+          tr.x.flatMap((x, j) => [x, tr.y[j], tr.z[j]])));
+      }
+      if (d.yawing) {
+        const cx = (lo[0] + hi[0]) / 2, cy = (lo[1] + hi[1]) / 2;
+        const half = Math.max(hi[0] - lo[0], hi[1] - lo[1]) / 2;
+        lo[0] = cx - half; hi[0] = cx + half; lo[1] = cy - half; hi[1] = cy + half;
+      }
+      const pad = 0.08;
+      const scene = box([lo[0] - pad, lo[1] - pad, lo[2] - 0.03], [hi[0] + pad, hi[1] + pad, hi[2] + 0.05]);
+      /* a turn's square box is larger than the car: the camera further out */
+    scene.camera = d.yawing ? {eye: {x: -0.6, y: -1.3, z: 0.55}, center: {x: 0, y: 0, z: -0.06}}
+                            : {eye: {x: -0.45, y: -1.0, z: 0.4}, center: {x: 0, y: 0, z: -0.12}};
+      return scene;
     }
-    const title = "elastic deformation x " + scale;
-    const first = frameData(0);
-    const data0 = first;
-    const styled = [
-      Object.assign({}, first[0], {mode: "lines", name: "frame (rigid motion)", line: {color: "#9aa5b1", width: 2}}),
-      Object.assign({}, first[1], {mode: "lines+markers", name: "bulkheads and pickups (elastic x factor)",
-        line: {color: "#b42318", width: 5}, marker: {size: 3, color: "#b42318"}}),
-      Object.assign({}, first[2], {mode: "lines", name: "wheels", line: {color: "#222", width: 4}}),
-      Object.assign({}, first[3], {mode: "markers", name: "ground nodes", marker: {size: 4, color: "#000"}}),
-      Object.assign({}, first[4], {mode: "lines", name: "ground-node paths", line: {color: "#2ca02c", width: 2}})];
-    if (d.bump) {
-      const n = d.bump.x.length, I = [], J = [], K = [];
-      for (let k = 0; k + 1 < n; k++) { I.push(2 * k, 2 * k + 1); J.push(2 * k + 1, 2 * k + 3); K.push(2 * k + 2, 2 * k + 2); }
-      styled.push(Object.assign({}, first[5], {i: I, j: J, k: K, color: "#8c564b", opacity: 0.9, name: "bump", showlegend: true}));
-    }
-    /* a box about the car that holds it in any yaw */
-    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-    [[first[0]], [first[2]], [first[3]]].forEach(([tr]) => tr.x.forEach((x, k) => {
-      if (x === null) return;
-      const p = [x, tr.y[k], tr.z[k]];
-      for (let a = 0; a < 3; a++) { lo[a] = Math.min(lo[a], p[a]); hi[a] = Math.max(hi[a], p[a]); }
-    }));
-    const cx = (lo[0] + hi[0]) / 2, cy = (lo[1] + hi[1]) / 2;
-    const half = Math.max(hi[0] - lo[0], hi[1] - lo[1]) / 2 + 0.5;
-    const scene = box([cx - half, cy - half, lo[2] - 0.05], [cx + half, cy + half, hi[2] + 0.25]);
-    scene.camera = {eye: {x: -1.2, y: -1.4, z: 0.7}};
-    const layout = Object.assign({title: {text: title + " at t = " + d.t[0].toFixed(3) + " s"},
-      margin: {l: 0, r: 0, t: 40, b: 90}, scene: scene, legend: {x: 0, y: 1}},
-      controls(names, d.t.map(t => t.toFixed(3)), "t (s) = ", 30));
-    div._cfNames = names;
-    Plotly.newPlot(div, {data: styled, layout: layout, frames: frames(),
-      config: {displaylogo: false, responsive: true}}).then(() => {
-      looping(div, names, 30);
-      div.on("plotly_animatingframe", ev => mark(names.indexOf(ev.name)));
-      div.on("plotly_sliderchange", ev => mark(names.indexOf(ev.step.args[0][0])));
-    });
 
-    function mark(i) {
-      if (!hist || !hist.layout || i < 0) return;
-      const t = d.t[i], upd = {};
+    function draw(i) {
+      div._cfCurrent = i;
+      div._cfTime = d.t[i];
+      const f = frameData(i);
+      mark(d.t[i]);
+      return Plotly.restyle(div, {x: f.map(t => t.x), y: f.map(t => t.y), z: f.map(t => t.z)},
+                            f.map((_, k) => k));
+    }
+
+    function mark(t) {
+      if (!hist || !hist.layout) return;
+      const upd = {};
       (hist.layout.shapes || []).forEach((_, k) => { upd["shapes[" + k + "].x0"] = t; upd["shapes[" + k + "].x1"] = t; });
       Plotly.relayout(hist, upd);
     }
+
+    function setView(v, initial) {
+      controls.stop();
+      view = v; idx = v.idx;
+      const times = idx.map(i => d.t[i]);
+      const digits = times[times.length - 1] - times[0] < 2 ? 3 : 2;
+      controls.setValues(times, digits, " s", "t = ");
+      document.querySelectorAll("#" + div.id + "-views button").forEach(b => {
+        b.classList.toggle("active", b.dataset.view === v.name);
+      });
+      if (initial) {                  /* drawn as it is: the page set the plots' window */
+        div._cfCurrent = idx[0]; div._cfTime = d.t[idx[0]];
+        return controls.show(0, false, true);
+      }
+      if (hist && hist.layout) {
+        const upd = {};
+        Object.keys(hist.layout).filter(k => /^xaxis\d*$/.test(k)).forEach(k => {
+          upd[k + ".range"] = [v.t0, v.t1]; upd[k + ".autorange"] = false;
+        });
+        Plotly.relayout(hist, upd);
+      }
+      return Plotly.relayout(div, {scene: sceneFor(v)}).then(() => controls.show(0, false));
+    }
+
+    const first = frameData(idx[0]);
+    const styled = [
+      Object.assign({type: "scatter3d", mode: "lines", name: "frame (rigid motion)",
+        line: {color: "#9aa5b1", width: 2}}, first[0]),
+      Object.assign({type: "scatter3d", mode: "lines+markers",
+        name: "bulkheads and pickups (elastic x factor)",
+        line: {color: "#b42318", width: 5}, marker: {size: 3, color: "#b42318"}}, first[1]),
+      Object.assign({type: "scatter3d", mode: "lines", name: "wheels",
+        line: {color: "#222", width: 4}}, first[2]),
+      Object.assign({type: "scatter3d", mode: "markers", name: "ground nodes",
+        marker: {size: 4, color: "#000"}}, first[3]),
+      Object.assign({type: "scatter3d", mode: "lines", name: "ground-node paths",
+        line: {color: "#2ca02c", width: 2}}, first[4])];
+    if (d.bump) {
+      const n = d.bump.x.length, I = [], J = [], K = [];
+      for (let k = 0; k + 1 < n; k++) { I.push(2 * k, 2 * k + 1); J.push(2 * k + 1, 2 * k + 3); K.push(2 * k + 2, 2 * k + 2); }
+      styled.push(Object.assign({type: "mesh3d", i: I, j: J, k: K, color: "#8c564b",
+        opacity: 0.9, name: "bump", showlegend: true}, first[5]));
+    }
+    const layout = {margin: {l: 0, r: 0, t: 4, b: 0}, scene: sceneFor(view),
+      modebar: {orientation: "v"},
+      legend: {orientation: "h", x: 0.01, y: 0.99, yanchor: "top",
+               bgcolor: "rgba(255,255,255,0.7)", font: {size: 11}}};
+
     const buttons = document.querySelectorAll("#" + div.id + "-scales button");
-    const now = document.getElementById(div.id + "-scale-now");
     function setScale(s) {
       scale = s;
-      buttons.forEach(b => { b.style.fontWeight = Number(b.dataset.scale) === s ? "bold" : ""; });
-      const active = Math.max(0, div._cfCurrent || 0);
-      div._cfPlaying = false;
-      const title2 = "elastic deformation x " + s;
-      /* frames of the same names replace the old ones */
-      const fr = frames().map((f, i) => Object.assign(f, {layout: {title: {text: title2 + " at t = " + d.t[i].toFixed(3) + " s"}}}));
-      Plotly.addFrames(div, fr).then(() => Plotly.animate(div, [names[active]], STILL)).catch(() => {});
+      buttons.forEach(b => b.classList.toggle("active", Number(b.dataset.scale) === s));
       if (now) now.textContent = "(now " + s + "x)";
+      return draw(idx[controls.state.index]);
     }
-    buttons.forEach(b => b.addEventListener("click", () => setScale(Number(b.dataset.scale))));
-    buttons.forEach(b => { b.style.fontWeight = Number(b.dataset.scale) === scale ? "bold" : ""; });
-    if (now) now.textContent = "(now " + scale + "x)";
+    div._cfControls = controls;
+    div._cfSetView = name => setView(d.views.find(v => v.name === name));
+    return Plotly.newPlot(div, styled, layout, CONFIG).then(() => {
+      buttons.forEach(b => b.addEventListener("click", () => setScale(Number(b.dataset.scale))));
+      document.querySelectorAll("#" + div.id + "-views button").forEach(b =>
+        b.addEventListener("click", () => setView(d.views.find(v => v.name === b.dataset.view))));
+      buttons.forEach(b => b.classList.toggle("active", Number(b.dataset.scale) === scale));
+      if (now) now.textContent = "(now " + scale + "x)";
+      return setView(view, true);
+    });
   }
 
+  const DRAW = {figure: drawFigure, modes: modeViewer, playback: playback};
+
+  /* draw every plot, nearest the screen first, one at a time, yielding between them */
   function start() {
-    document.querySelectorAll("[data-kind=modes]").forEach(modeViewer);
-    document.querySelectorAll("[data-kind=playback]").forEach(playback);
+    performance.mark("chassisfe-start");
+    const items = Array.from(document.querySelectorAll("[data-kind]"));
+    const screen = window.innerHeight;
+    const distance = e => {
+      const r = e.getBoundingClientRect();
+      return r.bottom < 0 ? -r.bottom : Math.max(0, r.top - screen);
+    };
+    /* a playback after its history figure (it draws the time line on it) */
+    const order = items.map((e, k) => [distance(e) + (e.dataset.kind === "playback" ? 0.5 : 0), k, e])
+      .sort((a, b) => a[0] - b[0] || a[1] - b[1]).map(r => r[2]);
+    const onScreen = order.filter(e => distance(e) === 0).length;
+    let k = 0;
+    const api = window.chassisfe;
+    api.ready = false;
+    function next() {
+      if (k === onScreen) performance.mark("chassisfe-first-screen");
+      if (k >= order.length) {
+        performance.mark("chassisfe-interactive");
+        api.ready = true;
+        return;
+      }
+      const e = order[k++];
+      let done;
+      try { done = Promise.resolve(DRAW[e.dataset.kind](e)); }
+      catch (err) { console.error(err); done = Promise.resolve(); }
+      done.catch(err => console.error(err)).then(() => {
+        performance.mark("chassisfe-drawn " + e.id);
+        setTimeout(next, 0);
+      });
+    }
+    next();
   }
-  return {start: start, decode: decode};
+  return {start: start, decode: decode, ready: false};
 })();

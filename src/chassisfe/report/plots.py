@@ -9,8 +9,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
+
+from .mpl import plt
+from .thesis import support
 
 # zlib level 1: line plots compress nearly as well as at the default 6, in a third of the time
 PNG = {"pil_kwargs": {"compress_level": 1}}
@@ -21,7 +23,7 @@ def twist_distribution(results, load: float, path: Path) -> None:
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for r in results:
         k = int(np.argmin(np.abs(r.loads_n - load)))
-        label = f"{r.variant} ({r.suspension})"
+        label = f"{r.variant} ({support(r.suspension, short=True)})"
         ax.plot(r.station_x * 1e3, r.angle_deg[:, k], "o-", label=label)
     first = results[0]
     top = ax.secondary_xaxis("top")

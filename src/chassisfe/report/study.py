@@ -4,7 +4,9 @@ comparison tables of the thesis (4.3-4.4, 5.2.1, 5.2.4).
 ``twist-<variant>/``: the files of report/twist.py; ``modal-<variant>/`` and
 ``modal-suspension-<variant>/``: those of report/modal.py; ``twist_distribution_<load>N.png``
 of all variants at the smallest and largest load; ``variants.csv`` / ``variants.md``: each
-variant's mass (kg), first frequencies (Hz) and twist stiffness (N m/deg) (Tables 5.2, 5.6),
+variant's mass (kg), first frequencies (Hz) and twist stiffness (N m/deg) through the
+suspension (``stiffness_nm_per_deg``, the thesis's supports, Table 4.1) and on rigid spiders
+(``spider_stiffness_nm_per_deg``, Riley's; empty without a suspension) (Tables 5.2, 5.6),
 with ``variants_on_suspension.csv`` and a section of variants.md for the modes on the
 suspension (Tables 5.4, 5.7); ``summary.json`` (with ``wall_s`` and ``cpu_s``, the time by
 phase, s, when given). The command builds ``report.html`` from these files
@@ -21,6 +23,7 @@ from . import plots
 from .modal import write_modal
 from .summary import write_json
 from .tables import markdown, write_csv
+from .thesis import support
 from .twist import write_twist
 
 
@@ -48,15 +51,20 @@ def write_study(stage: Path, vehicle, twists, studies, spiders, on_suspension,
         plots.twist_distribution(twists + spiders, load,
                                  stage / f"twist_distribution_{load:g}N.png")
     header = ["variant", "mass_kg", "twisting_hz", "lateral_bending_hz", "bending_hz",
-              "stiffness_nm_per_deg"]
+              "stiffness_nm_per_deg", "spider_stiffness_nm_per_deg"]
     rows = []
+    spider = {r.variant: r for r in spiders}
     for t, s in zip(twists, studies):
         rows.append([s.variant, f"{s.mass_kg:.2f}",
                      *(f"{s.first[k][1]:.1f}" if k in s.first else "N/A"
-                       for k in FREE_FREE_KINDS), f"{t.stiffness_nm_per_deg:.0f}"])
+                       for k in FREE_FREE_KINDS), f"{t.stiffness_nm_per_deg:.0f}",
+                     f"{spider[s.variant].stiffness_nm_per_deg:.0f}" if s.variant in spider
+                     else ""])
     write_csv(stage / "variants.csv", header, rows)
+    corner = twists[0].suspension
     md_header = ["variant", "mass (kg)", "twisting (Hz)", "lateral bending (Hz)",
-                 "bending (Hz)", "overall twist stiffness (N m/deg)"]
+                 "bending (Hz)", f"twist stiffness {support(corner)} (N m/deg)",
+                 f"twist stiffness {support('spider')} (N m/deg)"]
     (stage / "variants.md").write_text(
         f"# {vehicle.name}: chassis variants (like Tables 5.2 and 5.6)\n\n"
         + markdown(md_header, rows))
@@ -74,7 +82,11 @@ def write_study(stage: Path, vehicle, twists, studies, spiders, on_suspension,
         "vehicle": vehicle.name,
         "variants": {s.variant: {"mass_kg": s.mass_kg,
                                  "first_modes_hz": {k: v[1] for k, v in s.first.items()},
-                                 "stiffness_nm_per_deg": t.stiffness_nm_per_deg}
+                                 "stiffness_nm_per_deg": t.stiffness_nm_per_deg,
+                                 "stiffness_support": t.suspension,
+                                 **({"spider_stiffness_nm_per_deg":
+                                     spider[s.variant].stiffness_nm_per_deg}
+                                    if s.variant in spider else {})}
                      for t, s in zip(twists, studies)}}
     if wall_s is not None:
         now = time.perf_counter()

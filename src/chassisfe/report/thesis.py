@@ -50,3 +50,39 @@ GRAVITY = {
     "LR": {"calculated": 131.66, "abaqus": 131.36},
     "RR": {"calculated": 131.66, "abaqus": 131.78},
 }
+
+#: the thesis's g (9810 mm/s^2, its Abaqus models' gravity): its weights' masses
+THESIS_GRAVITY = 9.81
+#: the total weight and mass of Table 6.4's model (its four calculated loads)
+GRAVITY_WEIGHT_N = sum(v["calculated"] for v in GRAVITY.values())
+GRAVITY_MASS_KG = GRAVITY_WEIGHT_N / THESIS_GRAVITY
+
+#: the twist distributions (4.3, 4.4): Figs. 4.5 and 4.6 (Base and Rigid at 50 and 600 N) and
+#: 4.8 and 4.9 (all five models) are published as plots only; the thesis's text gives no
+#: angle to draw beside ours, and no single stiffness (4.3: "A single number was not given
+#: for a global stiffness of the chassis because a single number does not accurately describe
+#: the stiffness of the structure"). What the text does say, to read ours against: the Rigid
+#: model "maintains almost zero change in angle of twist from front to rear" (4.3); the rear,
+#: with no composite, "was similar for all models" and the gains begin "between MH and
+#: FLCAA" (4.4); Attached and Semi-monocoque "almost identical" (4.4).
+TWIST_FIGURES = "Figs. 4.5, 4.6 (Base, Rigid), 4.8, 4.9 (all models), at 50 and 600 N"
+TWIST_VALUES: dict = {}          # none given in the text
+TWIST_NOTE = ("The thesis publishes its twist distributions (Figs. 4.5, 4.6, 4.8, 4.9) as "
+              "plots only: its text gives no angles to draw beside ours and no single "
+              "stiffness (4.3: \"a single number does not accurately describe the stiffness "
+              "of the structure\"). Its text says the Rigid model keeps \"almost zero change "
+              "in angle of twist from front to rear\" (4.3), the rear is \"similar for all "
+              "models\" and the composite models gain from MH forward (4.4). Its supports: "
+              "the suspension, without the tyre springs, rear wheel centres fixed, +-Fz at "
+              "the front wheel centres (Table 4.1): our 'connectors' model.")
+
+#: the support each twist model stands on, as printed beside its stiffness
+SUPPORTS = {"connectors": "through the suspension (connectors, Table 4.1 as the thesis)",
+            "spider": "on rigid spiders (Riley)"}
+SUPPORTS_SHORT = {"connectors": "through the suspension", "spider": "on rigid spiders"}
+
+
+def support(suspension: str, short: bool = False) -> str:
+    """The words for a twist model's supports (``connectors``, ``spider``)."""
+    table = SUPPORTS_SHORT if short else SUPPORTS
+    return table.get(suspension, suspension)

@@ -4,7 +4,8 @@ of each variant's twist in ``chassisfe study``.
 ``twist.csv``: the twist angle (deg, Eq. 4.1) and the exact angle at every station (x in m)
 and load (N); ``twist.md``: the stations at the smallest and largest load with the
 linearity R^2, the bay stiffness and the overall stiffness (N m/deg) beside the references;
-``twist.nc``: the dataset of report/datasets.py; ``twist_distribution_<load>N.png`` at the
+``twist.nc``: the dataset of report/datasets.py (and ``reference-<variant>-<corner model>.nc``
+the same of each model drawn beside it); ``twist_distribution_<load>N.png`` at the
 smallest and largest load and ``twist_vs_load.png``; ``summary.json``: mass (kg), stiffness
 (N m/deg), wall times (s).
 """
@@ -19,6 +20,7 @@ from . import plots
 from .datasets import save, twist_dataset
 from .summary import write_json
 from .tables import markdown, write_csv
+from .thesis import support
 
 
 def write_twist(stage: Path, result, references: list) -> None:
@@ -37,10 +39,12 @@ def write_twist(stage: Path, result, references: list) -> None:
     bays = [[f"{a}-{b}", "no torque" if np.isnan(k) else f"{k:.0f}"]
             for a, b, k in zip(result.stations[:-1], result.stations[1:],
                                result.bay_stiffness_nm_per_deg)]
-    compare = [[r.variant, r.suspension, f"{r.mass_kg:.2f}", f"{r.stiffness_nm_per_deg:.0f}",
-                f"{r.wheel_stiffness_nm_per_deg:.0f}", f"{r.front_angle_deg[-1]:.4f}"]
+    compare = [[r.variant, support(r.suspension), f"{r.mass_kg:.2f}",
+                f"{r.stiffness_nm_per_deg:.0f}", f"{r.wheel_stiffness_nm_per_deg:.0f}",
+                f"{r.front_angle_deg[-1]:.4f}"]
                for r in [result, *references]]
-    text = (f"# Static twist: {result.name} ({result.variant}, {result.suspension})\n\n"
+    text = (f"# Static twist: {result.name} ({result.variant}, {support(result.suspension)})"
+            "\n\n"
             f"Loads +Fz at LF and -Fz at RF, {lo:g} to {hi:g} N; LR and RR fixed; UR3 fixed "
             "at LF and RF (Table 4.1). Angle by Eq. 4.1, positive with the left side down.\n\n"
             + markdown(["station", "x (mm)", f"angle at {lo:g} N (deg)",
@@ -56,6 +60,8 @@ def write_twist(stage: Path, result, references: list) -> None:
                         "wheel centres (N m/deg)", f"front twist at {hi:g} N (deg)"], compare))
     (stage / "twist.md").write_text(text)
     save(twist_dataset(result), stage / "twist.nc")
+    for r in references:
+        save(twist_dataset(r), stage / f"reference-{r.variant}-{r.suspension}.nc")
     curves = [result, *references]
     for load in sorted({lo, hi}):
         plots.twist_distribution(curves, load, stage / f"twist_distribution_{load:g}N.png")
