@@ -49,6 +49,11 @@ def _case(rows, **match):
 def bump(rows):
     cases = [x for x in rows if "cache" not in x and "baseline" not in x]
     out = []
+    cache = {x["cache"]: x for x in rows if "cache" in x}
+    if cache:
+        mb = sum(cache["hit"].get("cache_files_mb") or [0])
+        out.append("build: " + ", ".join(f"{k} **{v['build_s']:.2f} s**" for k, v in
+                                         cache.items()) + f" (cache {mb:.0f} MB)")
     if cases:
         a = cases[0]
         out.append(f"dynamic part {a['simulated_s']:.2f} s simulated in {a['dynamic_s']:.2f} s: "
@@ -58,11 +63,6 @@ def bump(rows):
         if b:
             out.append(f"peer {b['module']}: {b['rtf_dynamic']:.2f}x (fast module "
                        f"x{b['dynamic_s'] / a['dynamic_s']:.2f})")
-    cache = {x["cache"]: x for x in rows if "cache" in x}
-    if cache:
-        mb = sum(cache["hit"].get("cache_files_mb") or [0])
-        out.append("build: " + ", ".join(f"{k} **{v['build_s']:.2f} s**" for k, v in
-                                         cache.items()) + f" (cache {mb:.0f} MB)")
     return "; ".join(out)
 
 
@@ -162,16 +162,52 @@ SPECS = {
     "cli_speed": ("`cli_speed.py`", "the README's commands end to end", "`chassisfe --help`",
                   cli),
 }
+def mbd(r):
+    d, f = r["default_module"], r["fast_module"]
+    pick = "FFRF, modified Newton, sparse"
+    a = next(x for x in d if x["case"] == pick)
+    b = next(x for x in f if x["case"] == pick)
+    return (f"{pick}: {a['realtime']:.3f}x real time ({b['realtime']:.3f}x fast module); "
+            f"rigid peer {d[0]['realtime']:.2f}x")
+
+
+def footprint(rows):
+    worst = {}
+    for x in rows:
+        worst[x["footprint"]] = max(worst.get(x["footprint"], 0.0), max(x["difference_xyz"]))
+    return "largest difference " + ", ".join(f"{k} {v:.2f}" for k, v in worst.items())
+
+
+def convergence(r):
+    box = {(o, n): e for o, n, e in r["box"]}
+    return (f"box torsion at 4 per member: 2-node {box.get((1, 4), float('nan')):+.3f} %, "
+            f"3-node {box.get((2, 4), float('nan')):+.3f} %")
+
+
+def rack(r):
+    return (f"gap {r['gap_straight_n']:.1f} N + {r['gap_slope_n_m']:.0f} N m / R "
+            f"({'coarse' if r['coarse'] else 'the CLI mesh'})")
+
+
+def layup(r):
+    best = max((x for x in r["rows"] if x.get("gain_hz") is not None),
+               key=lambda x: x["gain_hz"], default=None)
+    return "-" if best is None else f"largest gain {best['gain_hz']:+.1f} Hz ({best['design']})"
+
+
 OTHERS = {
-    "mbd_speed": ("`mbd_speed.py`", "FFRF box frame drop in exudyn", "rigid body"),
+    "mbd_speed": ("`mbd_speed.py`", "FFRF box frame drop in exudyn", "rigid body", mbd),
+    "mbd_speed_quick": ("`mbd_speed.py --quick`", "the same, 0.1 s", "rigid body", mbd),
     "marker_footprint": ("`marker_footprint.py`", "rigid markers' moment footprint (a study)",
-                         "the FE nodal moment"),
+                         "the FE nodal moment", footprint),
     "convergence": ("`convergence.py`", "2- vs 3-node beam convergence (docs/convergence.md)",
-                    "closed forms, NAFEMS"),
+                    "closed forms, NAFEMS", convergence),
     "layup_frequency": ("`layup_frequency.py`", "torsion frequency by layups (a study)",
-                        "the hand-made car"),
+                        "the hand-made car", layup),
     "rack_steering_force": ("`rack_steering_force.py`", "skidpad rack force vs quasi-static "
-                            "(a study)", "the quasi-static state"),
+                            "(a study)", "the quasi-static state", rack),
+    "rack_steering_force_coarse": ("`rack_steering_force.py --coarse`", "the same, coarse "
+                                   "mesh", "the quasi-static state", rack),
 }
 
 
@@ -196,12 +232,29 @@ def rows() -> list[dict]:
         d = json.loads(f.read_text())
         out.append({"file": f"results/{stem}.json", "command": cmd, "what": what, "peer": peer,
                     "conditions": conditions(d), "value": fmt(d["results"])})
-    for stem, (cmd, what, peer) in OTHERS.items():
+    known = set(SPECS) | set(OTHERS)
+    for f in sorted((HERE / "results").glob("*.json")):     # another script's results
+        if f.stem in known:
+            continue
+        d = json.loads(f.read_text())
+        if not isinstance(d, dict) or "conditions" not in d:
+            continue
+        cmd = d.get("command", "").split("benchmarks/", 1)[-1]
+        out.append({"file": f"results/{f.name}", "command": f"`{cmd}`",
+                    "what": f"see `{d.get('benchmark', f.stem)}.py --help`", "peer": "-",
+                    "conditions": conditions(d), "value": "see the JSON"})
+    for stem, (cmd, what, peer, fmt) in OTHERS.items():
         f = HERE / "results" / f"{stem}.json"
         d = json.loads(f.read_text()) if f.exists() else None
+        if d is None and stem.endswith(("_quick", "_coarse")):
+            continue                            # a mode not run: its main row says so
+        try:
+            value = fmt(d["results"]) if d else "-"
+        except (KeyError, TypeError, ValueError, StopIteration):
+            value = "see the JSON"
         out.append({"file": f"results/{stem}.json" if d else "-", "command": cmd, "what": what,
                     "peer": peer, "conditions": conditions(d) if d else "not run since issue 28",
-                    "value": "see the JSON" if d else "-"})
+                    "value": value})
     return out
 
 
