@@ -96,21 +96,28 @@ PAGES = ("modes", "study", "bump", "loads", "strength")
 
 
 def _open(driver, page: Path) -> dict:
-    """Open ``page``, wait until the player has drawn every plot; the page's timings (s)."""
+    """Open ``page``, wait until the plots near the view are drawn, then have the player draw
+    the others (it draws them as the reader scrolls to them) and wait for them; the page's
+    timings (s)."""
     driver.get_log("browser")                      # drop what came before
     driver.get(page.as_uri())
+    marks = "return performance.getEntriesByName('chassisfe-interactive').length > 0"
     deadline = time.time() + 90
-    while not driver.execute_script("return !!(window.chassisfe && window.chassisfe.ready)"):
+    while not driver.execute_script(marks):
+        if time.time() > deadline:
+            pytest.fail(f"{page}: the plots near the view did not draw")
+        time.sleep(0.05)
+    paint, ready = driver.execute_script(
+        "const get = n => { const e = performance.getEntriesByName(n)[0];"
+        "  return e ? e.startTime / 1e3 : null; };"
+        "return [get('first-contentful-paint'), get('chassisfe-interactive')];")
+    driver.execute_script("window.chassisfe.drawAll()")
+    while not driver.execute_script("return !!window.chassisfe.ready"):
         if time.time() > deadline:
             pytest.fail(f"{page}: the plots did not draw")
         time.sleep(0.1)
     time.sleep(0.5)
-    paint, first, ready = driver.execute_script(
-        "const get = n => { const e = performance.getEntriesByName(n)[0];"
-        "  return e ? e.startTime / 1e3 : null; };"
-        "return [get('first-contentful-paint'), get('chassisfe-first-screen'),"
-        "        get('chassisfe-interactive')];")
-    return {"first paint": paint, "first screen drawn": first, "interactive": ready}
+    return {"first paint": paint, "interactive (the plots near the view drawn)": ready}
 
 
 def _errors(driver) -> list:
@@ -401,12 +408,13 @@ def test_clean_layout(browser, folders, size):
 
 
 def test_open_times(browser, folders):
-    """First paint and the time to interactive of every page, printed (-s shows them): a
-    fresh navigation each (the browser's cache warm after the other tests)."""
+    """First paint and the time to interactive (the plots within a screen of the view drawn:
+    the player draws the others as the reader scrolls to them) of every page, printed (-s
+    shows them): a fresh navigation each (the browser's cache warm after the other tests)."""
     for name in PAGES:
         page = folders / name / "report.html"
         times = _open(browser, page)
         shown = ", ".join(f"{k} {v:.2f} s" if v is not None else f"{k} -"
                           for k, v in times.items())
         print(f"\n{name} ({page.stat().st_size / 1e6:.1f} MB): {shown}")
-        assert times["interactive"] is not None
+        assert all(v is not None for v in times.values())

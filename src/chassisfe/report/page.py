@@ -5,7 +5,8 @@ data), tables and figures in sections.
 
 Fast to open: the text and tables come first and paint before any script runs; plotly.js and
 the player come last in the body, and the player draws the figures (each a JSON island, not
-an inline script) nearest the screen first, one at a time (player.js ``start``). Large arrays
+an inline script): those in view and the 2D ones at once, one at a time, a 3D (WebGL) view
+when the reader scrolls near it (player.js ``start``). Large arrays
 travel as base64 of little-endian float32 or int16 (a mode shape scaled to its largest
 component): one shape per mode, whose phases the player computes.
 """
@@ -64,6 +65,11 @@ def data_block(key: str, data: dict) -> str:
     return f'<script type="application/json" id="{html.escape(key)}">{text}</script>'
 
 
+#: trace types drawn with WebGL: the player draws such a figure when it comes near the view
+GL_TRACES = {"scatter3d", "mesh3d", "surface", "cone", "streamtube", "volume", "isosurface",
+             "scattergl"}
+
+
 def figure(fig: go.Figure, div_id: str, height: int | None = None,
            aspect: float | None = None) -> str:
     """A plotly figure as a <div> the player draws (player.js ``drawFigure``) from its JSON
@@ -80,8 +86,9 @@ def figure(fig: go.Figure, div_id: str, height: int | None = None,
     spec = json.loads(fig.to_json())
     spec["config"] = {"displaylogo": False, "responsive": True}
     text = json.dumps(spec, separators=(",", ":")).replace("</", "<\\/")
+    gl = any(t.get("type") in GL_TRACES for t in spec["data"])
     return (f'<div id="{html.escape(div_id)}" class="cf-plot" data-kind="figure" '
-            f'style="{style}"></div>'
+            f'data-gl="{int(gl)}" style="{style}"></div>'
             f'<script type="application/json" id="{html.escape(div_id)}-fig">{text}</script>')
 
 

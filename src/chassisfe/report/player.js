@@ -2,10 +2,8 @@
    playback, built in the browser from the page's compact data (report/page.py).
 
    Everything is drawn after the page has painted: plotly.js and this script come last in the
-   body, and start() draws the plots one by one, those nearest the screen first, yielding to
-   the browser between them so that the page scrolls and answers clicks while the rest draw.
-   performance marks: "chassisfe-first-screen" (the plots of the first screen drawn) and
-   "chassisfe-interactive" (every plot drawn; window.chassisfe.ready then true).
+   body, and start() draws the plots near the view one by one, nearest first, yielding to the
+   browser between them, and the others as the reader scrolls to them (start, below).
 
    The 3D viewers step through their states themselves (no plotly animation frames): a mode's
    shape at a phase (degrees) and the car at a time are computed from one shape per mode and
@@ -402,39 +400,61 @@ window.chassisfe = (function () {
 
   const DRAW = {figure: drawFigure, modes: modeViewer, playback: playback};
 
-  /* draw every plot, nearest the screen first, one at a time, yielding between them */
+  /* Draw the plots in view and every 2D figure at once, one at a time, and the 3D views when
+     the reader scrolls to within half a screen of them (or drawAll()): the page is
+     interactive as soon as what can be seen is drawn, and no hidden 3D view holds the main
+     thread meanwhile. Marks: "chassisfe-first-screen" (= "chassisfe-interactive"): the plots
+     near the view drawn; "chassisfe-all-drawn" and window.chassisfe.ready: every plot. */
   function start() {
     performance.mark("chassisfe-start");
+    const api = window.chassisfe;
     const items = Array.from(document.querySelectorAll("[data-kind]"));
     const screen = window.innerHeight;
     const distance = e => {
       const r = e.getBoundingClientRect();
       return r.bottom < 0 ? -r.bottom : Math.max(0, r.top - screen);
     };
-    /* a playback after its history figure (it draws the time line on it) */
-    const order = items.map((e, k) => [distance(e) + (e.dataset.kind === "playback" ? 0.5 : 0), k, e])
-      .sort((a, b) => a[0] - b[0] || a[1] - b[1]).map(r => r[2]);
-    const onScreen = order.filter(e => distance(e) === 0).length;
-    let k = 0;
-    const api = window.chassisfe;
-    api.ready = false;
-    function next() {
-      if (k === onScreen) performance.mark("chassisfe-first-screen");
-      if (k >= order.length) {
-        performance.mark("chassisfe-interactive");
-        api.ready = true;
-        return;
-      }
-      const e = order[k++];
+    const queued = new Set();
+    let chain = Promise.resolve(), drawn = 0;
+    api.ready = items.length === 0;
+    function drawOne(e) {
       let done;
       try { done = Promise.resolve(DRAW[e.dataset.kind](e)); }
       catch (err) { console.error(err); done = Promise.resolve(); }
-      done.catch(err => console.error(err)).then(() => {
+      return done.catch(err => console.error(err)).then(() => {
         performance.mark("chassisfe-drawn " + e.id);
-        setTimeout(next, 0);
+        if (++drawn === items.length) {
+          performance.mark("chassisfe-all-drawn");
+          api.ready = true;
+        }
+        return new Promise(r => setTimeout(r, 0));      /* let the browser in between */
       });
     }
-    next();
+    function enqueue(list) {
+      list.filter(e => !queued.has(e)).forEach(e => {
+        queued.add(e);
+        chain = chain.then(() => drawOne(e));
+      });
+      return chain;
+    }
+    /* 2D figures are cheap: all of them now, those in view first; a 3D view (WebGL) when near */
+    const gl = e => e.dataset.kind !== "figure" || e.dataset.gl === "1";
+    const near = items.filter(e => distance(e) === 0)
+      .concat(items.filter(e => distance(e) > 0 && !gl(e)));
+    enqueue(near).then(() => {
+      performance.mark("chassisfe-first-screen");
+      performance.mark("chassisfe-interactive");
+    });
+    const rest = items.filter(e => !queued.has(e));
+    if (rest.length && "IntersectionObserver" in window) {
+      const seen = new IntersectionObserver(entries => {
+        const now = entries.filter(en => en.isIntersecting).map(en => en.target);
+        now.forEach(e => seen.unobserve(e));
+        enqueue(now);
+      }, {rootMargin: "50% 0px 50% 0px"});
+      rest.forEach(e => seen.observe(e));
+    } else enqueue(rest);
+    api.drawAll = () => enqueue(items);
   }
-  return {start: start, decode: decode, ready: false};
+  return {start: start, decode: decode, ready: false, drawAll: () => Promise.resolve()};
 })();
