@@ -123,7 +123,7 @@ def register(app: typer.Typer) -> None:
         for label in ("initial", "continuous", "discrete"):
             s = summary[label]
             console.print(f"  {label:10s} {s['mass_kg']:.3f} kg, twist "
-                          f"{s['twist_nm_per_deg']:.0f} N m/deg, torsion "
+                          f"{s['twist_nm_per_deg']:.0f} N m/deg on rigid spiders, torsion "
                           f"{s['torsion_frequency_hz']:.2f} Hz, min RF "
                           f"{s['min_reserve_factor']:.3f}", highlight=False, markup=False)
         if not result.feasible:

@@ -22,7 +22,7 @@ from .tables import markdown, write_csv
 
 
 def _respond(ev, targets=None) -> dict:
-    return {"mass_kg": ev.mass, "twist_nm_per_deg": ev.twist,
+    return {"mass_kg": ev.mass, "twist_nm_per_deg": ev.twist, "twist_support": "spider",
             "torsion_frequency_hz": ev.frequency, "torsion_mode": ev.torsion_mode,
             "min_reserve_factor": ev.min_rf, "ks_utilisation": ev.ks,
             "bay_twist_nm_per_deg": ev.bays, "critical": ev.critical}
@@ -249,7 +249,7 @@ def _pareto(result, path):
                             ("discrete", result.discrete.evaluation, "*")):
         ax.plot(ev.mass, ev.twist, mark, ms=10, label=label)
     ax.set_xlabel("mass (kg)")
-    ax.set_ylabel("twist stiffness (N m / deg)")
+    ax.set_ylabel("twist stiffness on rigid spiders (N m / deg)")
     ax.set_title(f"{result.vehicle.name}: mass against twist stiffness (RF >= "
                  f"{result.targets.safety_factor:g})")
     ax.grid(alpha=0.3)
