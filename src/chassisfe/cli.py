@@ -109,6 +109,7 @@ def configure_logging(verbose: int = 0, quiet: bool = False) -> None:
                         handlers=[RichHandler(console=console, show_time=False,
                                               show_path=False, markup=False)])
     logging.getLogger("chassisfe").setLevel(own)
+    logging.getLogger("distributed").setLevel(logging.NOTSET)   # its import set it to INFO
     console.quiet = quiet
 
 

@@ -39,6 +39,15 @@ def check_workers(n, option: str = "--workers") -> int:
     return n
 
 
+def quiet_distributed() -> None:
+    """distributed sets its logger to INFO when imported (every connection a line): back to
+    the root's level, at least warnings, so ``-q`` (errors) holds for it too."""
+    import logging
+
+    root = logging.getLogger().getEffectiveLevel()
+    logging.getLogger("distributed").setLevel(max(logging.WARNING, root))
+
+
 def local_cluster(workers: int):
     """The embedded Dask cluster (``workers`` processes of one thread each), quiet: no
     dashboard, the workers' logs silenced (a task's failure comes back as its result; an
@@ -64,7 +73,7 @@ def local_cluster(workers: int):
     except KeyboardInterrupt:
         abandon_cluster()
         raise
-    logging.getLogger("distributed").setLevel(logging.WARNING)
+    quiet_distributed()
     return cluster
 
 

@@ -36,7 +36,8 @@ from ..fe.solvers import one_blas_thread
 from ..model.loadcases import STANDARD_STATES, LoadCase
 from ..model.vehicle import Vehicle
 from . import chassis_loads, quasi_static
-from .cluster import check_scheduler, close_cluster, connect, local_cluster, worker_restarts
+from .cluster import (check_scheduler, close_cluster, connect, local_cluster,
+                      quiet_distributed, worker_restarts)
 from .distill import Distilled, distill
 from .registry import MANOEUVRES, ManoeuvreSpec, lookup, register
 
@@ -242,10 +243,7 @@ def run_batch(vehicle: Vehicle, tasks: list[Task], n_workers: int = 2,
     with the number of times a worker died under it (``restarts``)."""
     from dask.distributed import Client, as_completed
 
-    # distributed logs every connection at INFO through its own logger: keep to warnings
-    # (as analyses/pareto.dask_client)
-    if logging.getLogger("distributed").getEffectiveLevel() < logging.WARNING:
-        logging.getLogger("distributed").setLevel(logging.WARNING)
+    quiet_distributed()           # distributed logs every connection at INFO
     cluster = client = None
     try:
         if scheduler is None:

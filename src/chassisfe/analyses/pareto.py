@@ -14,14 +14,13 @@ given.
 from __future__ import annotations
 
 import contextlib
-import logging
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..fe.solvers import one_blas_thread
-from .cluster import connect, local_cluster
+from .cluster import connect, local_cluster, quiet_distributed
 from .sizing import SizingModel
 from .sizing_tubes import x_of
 
@@ -45,8 +44,7 @@ def dask_client(scheduler: str | None = None, workers: int = 2):
     """A Dask client on ``scheduler`` or on an embedded LocalCluster of ``workers``."""
     from dask.distributed import Client
 
-    # distributed logs every connection at INFO through its own logger: keep to warnings
-    logging.getLogger("distributed").setLevel(logging.WARNING)
+    quiet_distributed()           # distributed logs every connection at INFO
     if scheduler:
         client = connect(scheduler)          # a one-line InputError when none answers
         try:
