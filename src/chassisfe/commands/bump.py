@@ -77,11 +77,13 @@ def register(app: typer.Typer) -> None:
 
 
 def _run_with_progress(analysis, vehicle, options):
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+    from rich.progress import (BarColumn, Progress, TextColumn, TimeElapsedColumn,
+                               TimeRemainingColumn)
 
+    # the model's time t, from 0 (the gravity step included); elapsed and remaining wall time
     columns = (TextColumn("[bold]{task.description}"), BarColumn(),
-               TextColumn("{task.completed:.3f} / {task.total:.3f} s simulated"),
-               TimeElapsedColumn())
+               TextColumn("t = {task.completed:.3f} / {task.total:.3f} s"),
+               TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn())
     with Progress(*columns, console=console, transient=False) as bar:
         task = bar.add_task("building the model", total=1.0)
 
@@ -95,7 +97,9 @@ def _run_with_progress(analysis, vehicle, options):
 def _report(result, summary, out) -> None:
     s = summary
     wall = s["wall_s"]
-    console.print(f"  {s['steps']} steps, {s['simulated_s']:.3f} s simulated in "
+    gravity = s.get("gravity_step_s") or 0.0
+    console.print(f"  {s['steps']} steps, {s['simulated_s']:.3f} s simulated after the "
+                  f"{gravity:.3f} s gravity step (to t = {s['simulated_s'] + gravity:.3f} s) in "
                   f"{wall.get('dynamic_s', float('nan')):.1f} s "
                   f"(real-time factor {s['real_time_factor'] or float('nan'):.2f}; build "
                   f"{wall.get('build_s', 0):.1f} s, settle {wall.get('settle_s', 0):.1f} s), "
