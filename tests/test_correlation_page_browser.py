@@ -4,47 +4,26 @@ calibration; the page loads with no JavaScript error and draws one overlay plot 
 each with the measured curve and the simulations before and after the fit; `chassisfe report`
 rebuilds the same page from the folder."""
 
-import shutil
-import tempfile
 import time
 
 import pytest
 from typer.testing import CliRunner
 
 from chassisfe.cli import app
+from headless import chromium
 from paths import EXAMPLE
 
 pytestmark = pytest.mark.slow
 webdriver = pytest.importorskip("selenium.webdriver")
 
-CHROMIUM = shutil.which("chromium")
-DRIVER = shutil.which("chromedriver")
-FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--no-first-run", "--window-size=1280,1200")
 LOGS = EXAMPLE / "logs"
 CHANNELS = ("Load Cell", "SG Floor Top", "SG Floor 90", "SG Rear Top", "SG Rear 45")
 
 
 @pytest.fixture(scope="module")
 def browser():
-    if not (CHROMIUM and DRIVER):
-        pytest.skip("chromium and chromium-driver not installed (apt-get install -y chromium "
-                    "chromium-driver)")
-    from selenium.webdriver.chrome.options import Options
-    from selenium.webdriver.chrome.service import Service
-
-    options = Options()
-    for flag in FLAGS:
-        options.add_argument(flag)
-    profile = tempfile.mkdtemp(prefix="chassisfe-chromium-")
-    options.add_argument(f"--user-data-dir={profile}")
-    options.binary_location = CHROMIUM
-    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service(DRIVER), options=options)
-    yield driver
-    driver.quit()
-    shutil.rmtree(profile, ignore_errors=True)
+    with chromium("--window-size=1280,1200") as driver:
+        yield driver
 
 
 def test_correlation_page_draws_the_overlays(browser, tmp_path):

@@ -16,8 +16,6 @@ run does not change the repository)."""
 import io
 import itertools
 import os
-import shutil
-import tempfile
 import time
 from pathlib import Path
 
@@ -26,18 +24,15 @@ import pytest
 from typer.testing import CliRunner
 
 from chassisfe.cli import app
+from headless import chromium
 from paths import EXAMPLE, ROOT
 
 pytestmark = pytest.mark.slow
 webdriver = pytest.importorskip("selenium.webdriver")
 
-CHROMIUM = shutil.which("chromium")
-DRIVER = shutil.which("chromedriver")
-FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--no-first-run", "--hide-scrollbars",
-         # WebGL on the CPU (SwiftShader) without a GPU: Chromium asks for it by name
-         "--enable-unsafe-swiftshader", "--window-size=1400,1000")
+# on top of headless.FLAGS: WebGL on the CPU (SwiftShader) without a GPU, which Chromium asks
+# for by name
+FLAGS = ("--hide-scrollbars", "--enable-unsafe-swiftshader", "--window-size=1400,1000")
 SIZES = ((1400, 1000), (1000, 800))
 runner = CliRunner()
 SCREENSHOTS = os.environ.get("CHASSISFE_SCREENSHOTS") == "1"
@@ -57,24 +52,8 @@ def _ok(args):
 
 @pytest.fixture(scope="module")
 def browser():
-    if not (CHROMIUM and DRIVER):
-        pytest.skip("chromium and chromium-driver not installed (apt-get install -y chromium "
-                    "chromium-driver)")
-    from selenium.webdriver.chrome.options import Options
-    from selenium.webdriver.chrome.service import Service
-
-    options = Options()
-    for flag in FLAGS:
-        options.add_argument(flag)
-    profile = tempfile.mkdtemp(prefix="chassisfe-chromium-")
-    options.add_argument(f"--user-data-dir={profile}")
-    options.binary_location = CHROMIUM
-    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service(DRIVER), options=options)
-    driver.set_window_size(*SIZES[0])
-    yield driver
-    driver.quit()
-    shutil.rmtree(profile, ignore_errors=True)
+    with chromium(*FLAGS, window=SIZES[0]) as driver:
+        yield driver
 
 
 @pytest.fixture(scope="module")
