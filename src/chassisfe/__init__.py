@@ -6,6 +6,8 @@ Units inside are SI (m, kg, s, N, Pa, rad); axes are SAE J670 as in the thesis
 
 __version__ = "0.1.0"
 
+from ._lazy import lazy_names  # noqa: E402
+
 # The public API (README, "From Python"): read a vehicle folder, then run a study on it.
 # Resolved on first use (PEP 562), so that ``import chassisfe`` (and the CLI, which needs only
 # the command it runs) does not import the multibody engine, xarray and matplotlib.
@@ -24,16 +26,4 @@ __all__ = ["__version__", "load_vehicle", "modal", "twist", "bump", "turn", "Bum
            "TurnOptions", "MeshOptions"]
 
 
-def __getattr__(name: str):
-    if name not in _API:
-        raise AttributeError(f"module 'chassisfe' has no attribute {name!r}")
-    import importlib
-
-    module, attribute = _API[name]
-    value = getattr(importlib.import_module(f".{module}", __name__), attribute)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(list(globals()) + list(_API))
+__getattr__, __dir__ = lazy_names(globals(), _API)

@@ -5,6 +5,8 @@ package (``model.layup`` for the command line's option defaults) does not import
 and numpy (tests/test_startup.py).
 """
 
+from .._lazy import lazy_names
+
 _NAMES = {"Frame": "frame", "Member": "frame", "PointMass": "frame", "MATERIALS": "materials",
           "IsotropicMaterial": "materials", "OrthotropicMaterial": "materials",
           "material": "materials", "BeamSection": "sections", "decode_tube_key": "sections"}
@@ -13,15 +15,5 @@ __all__ = ["Frame", "Member", "PointMass", "MATERIALS", "IsotropicMaterial",
            "OrthotropicMaterial", "material", "BeamSection", "decode_tube_key"]
 
 
-def __getattr__(name: str):
-    if name not in _NAMES:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f".{_NAMES[name]}", __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(list(globals()) + list(_NAMES))
+__getattr__, __dir__ = lazy_names(globals(), {name: (module, name)
+                                                for name, module in _NAMES.items()})
