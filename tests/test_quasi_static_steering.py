@@ -172,3 +172,19 @@ def test_cli_steering_option_is_checked_before_any_work(tmp_path):
                       str(tmp_path / "out")], code=2)
     assert "--steering" in result.output and "held or free" in result.output
     assert not (tmp_path / "out").exists()
+
+
+def test_a_wheel_that_would_lift_is_said(vehicle, caplog):
+    """A state past the car's roll-over limit of its inner wheels (3 g right: the static
+    inner load, less a transfer m a_y h / t of ~1600 N per axle pair) leaves negative wheel
+    loads; the linear state holds them on the road, and the warning and summary say so."""
+    import logging
+
+    state = AccelerationState("3 g right", ay=3.0 * G)
+    with caplog.at_level(logging.WARNING, logger="chassisfe"):
+        case = quasi_static.run(vehicle, (state,), COARSE).cases[0]
+    assert set(case.lifted()) == {"RF", "RR"}
+    assert all(case.wheel_load[c] < 0 for c in case.lifted())
+    assert "RF, RR would lift" in caplog.text
+    calm = quasi_static.solve_state(quasi_static.state_model(vehicle, COARSE), CORNERING)
+    assert calm.lifted() == []                     # 1.5 g: RF keeps ~21 N

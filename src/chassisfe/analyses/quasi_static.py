@@ -95,6 +95,11 @@ class QuasiStaticCase:
     """N m about SAE z at each contact patch: the slip tyre's M_z (vehicle.tyre) at the slip
     angle that gives its side force (pure side slip), 0 without a tyre set."""
 
+    def lifted(self) -> list[str]:
+        """The corners whose wheel load is negative: the wheel would leave the road, which the
+        linear state (the tyre a spring in tension too) does not let it."""
+        return [c for c, f in self.wheel_load.items() if f < 0]
+
 
 @dataclass
 class QuasiStaticResult:
@@ -289,6 +294,11 @@ def run(vehicle: Vehicle, states=STANDARD_STATES, mesh: MeshOptions = MeshOption
         log.info("%s: wheel loads %s N, rack force %.0f N (steering %s), %d iterations",
                  c.state.name, ", ".join(f"{k} {v:.0f}" for k, v in c.wheel_load.items()),
                  c.rack_force, steering, c.iterations)
+        lifted = c.lifted()
+        if lifted:      # the linear state holds that wheel down: say so, never silently
+            log.warning("%s: %s would lift (wheel load %s N): the linear state holds it on "
+                        "the road, so this case's loads there are not the car's", c.state.name,
+                        ", ".join(lifted), ", ".join(f"{c.wheel_load[k]:.0f}" for k in lifted))
     model = vm.model
     return QuasiStaticResult(vehicle.name, vehicle.variant, float(model.structural_mass()),
                              model.centre_of_mass(), vm.bare_chassis.model.centre_of_mass(),

@@ -59,6 +59,7 @@ def write_loads(stage: Path, result, command: str = "") -> dict:
         "cases": [{"name": c.state.name, "ax_m_per_s2": c.state.ax, "ay_m_per_s2": c.state.ay,
                    "nz": c.state.nz, "wheel_load_n": c.wheel_load,
                    "rack_force_n": c.rack_force, "aligning_moment_nm": c.aligning_moment,
+                   "lifted": c.lifted(),
                    "inplane_acceleration": c.inplane_acceleration.tolist(),
                    "iterations": c.iterations, "stray_n": c.stray_n} for c in qs.cases],
         "ranking": rank,
