@@ -78,7 +78,7 @@ def main(argv: list[str] | None = None) -> None:
                      "blas" if args.blas else "")
     run = Run("build_speed")
     sys.exudynFast = True
-    from chassisfe.analyses.modal import run_free_free
+    from chassisfe.analyses.modal.free_free import run_free_free
     from chassisfe.io.vehicle_folder import load_vehicle
     from chassisfe.mbd import cache as cache_mod
     from chassisfe.mbd import flexible

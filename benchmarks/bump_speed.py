@@ -60,7 +60,7 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 def child(spec: dict) -> dict:
     """One case, in this process (exudyn not imported yet)."""
     sys.exudynFast = bool(spec["fast"])
-    from chassisfe.analyses.bump import BumpOptions, run
+    from chassisfe.manoeuvres.bump import BumpOptions, run
     from chassisfe.io.vehicle_folder import load_vehicle
 
     opts = dict(n_modes=spec["modes"], fast_module=spec["fast"])   # None: the rule

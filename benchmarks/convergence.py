@@ -27,7 +27,7 @@ COUNTS = (1, 2, 4, 8, 16)
 def rows_tube():
     from frames import tube_frame
 
-    from chassisfe.analyses.modal import run_free_free
+    from chassisfe.analyses.modal.free_free import run_free_free
     from chassisfe.fe.mesh import MeshOptions
 
     ref = np.array([152.39, 416.82, 807.76])
@@ -55,7 +55,7 @@ def rows_fv2():
 def rows_box():
     from frames import box_frame
 
-    from chassisfe.analyses.modal import run_free_free
+    from chassisfe.analyses.modal.free_free import run_free_free
     from chassisfe.fe.mesh import MeshOptions
 
     ref = run_free_free(box_frame(), 3, MeshOptions(order=2, elements_per_member=32))

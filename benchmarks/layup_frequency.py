@@ -6,7 +6,7 @@
 On the example's Semi-monocoque (``design_semimonocoque.yaml``, its quasi-static cases and
 the twist case): the hand-made car's first free-free torsion frequency, then the most the
 continuous relaxation reaches at mass <= factor x the hand-made mass
-(``analyses/frequency_study.py``), with the tubes fixed (layups only) and with tubes and
+(``analyses/design/frequency_study.py``), with the tubes fixed (layups only) and with tubes and
 layups, and each point's rounded-up discrete design evaluated exactly. A study, not a speed
 measurement: it prints the table the docs quote, with the wall time and load average.
 """
@@ -30,8 +30,9 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     path = json_path(args, "layup_frequency", "layups_only" if args.layups_only else "")
     run = Run("layup_frequency")
-    from chassisfe.analyses import frequency_study, quasi_static
-    from chassisfe.analyses.sizing import SizingModel
+    from chassisfe.analyses.design import frequency_study
+    from chassisfe.analyses.loads import quasi_static
+    from chassisfe.analyses.design.sizing import SizingModel
     from chassisfe.io.design_file import load_design
     from chassisfe.io.vehicle_folder import load_vehicle
 

@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     path = json_path(args, "loads_batch", "short" if args.short else "")
 
-    from chassisfe.analyses.loads import make_tasks, model_overrides, run_batch
+    from chassisfe.analyses.loads.study import make_tasks, model_overrides, run_batch
     from chassisfe.fe.mesh import MeshOptions
     from chassisfe.io.vehicle_folder import load_vehicle
 

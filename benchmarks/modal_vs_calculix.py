@@ -42,7 +42,7 @@ def main(argv: list[str] | None = None) -> None:
     path = json_path(args, "modal_vs_calculix", "equal_accuracy" if args.equal_accuracy
                      else "")
 
-    from chassisfe.analyses.modal import run_free_free
+    from chassisfe.analyses.modal.free_free import run_free_free
     from chassisfe.analyses.peer import ccx_free_free
     from chassisfe.fe.mesh import MeshOptions
     from chassisfe.io.vehicle_folder import load_vehicle

@@ -53,7 +53,7 @@ def _median(fn, repeats):
 def _timed_batch(model, X):
     """A worker's batch with its own wall and CPU time: CPU / wall is the share of a core the
     worker got (below 1 when other jobs hold the cores)."""
-    from chassisfe.analyses.pareto import evaluate_batch
+    from chassisfe.analyses.design.pareto import evaluate_batch
 
     t0, c0 = time.perf_counter(), time.process_time()
     evaluate_batch(model, X)
@@ -61,8 +61,9 @@ def _timed_batch(model, X):
 
 
 def main(args) -> dict:
-    from chassisfe.analyses import optimise, pareto, quasi_static
-    from chassisfe.analyses.sizing import SizingModel
+    from chassisfe.analyses.design import optimise, pareto
+    from chassisfe.analyses.loads import quasi_static
+    from chassisfe.analyses.design.sizing import SizingModel
     from chassisfe.io.design_file import load_design
     from chassisfe.io.vehicle_folder import load_vehicle
 
@@ -109,8 +110,9 @@ def main(args) -> dict:
 def layups(args) -> dict:
     from dataclasses import replace
 
-    from chassisfe.analyses import optimise, quasi_static
-    from chassisfe.analyses.sizing import SizingModel
+    from chassisfe.analyses.design import optimise
+    from chassisfe.analyses.loads import quasi_static
+    from chassisfe.analyses.design.sizing import SizingModel
     from chassisfe.io.design_file import load_design
     from chassisfe.io.vehicle_folder import load_vehicle
 

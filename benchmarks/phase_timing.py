@@ -7,11 +7,12 @@ import time
 
 
 def cpu_of_phases() -> dict:
-    """Count the CPU time of the dynamic part (``mbd.manoeuvre._run_phases``, the phases after
+    """Count the CPU time of the dynamic part (``manoeuvres.runner._run_phases``, the phases after
     the settle) into the returned dict: on a shared machine wall time measures the load, the
     process's CPU time what the run costs (simulated / CPU: the real-time factor on a core of
     its own)."""
-    from chassisfe.mbd import manoeuvre     # imported here: the child's PYTHONPATH picks the tree
+    # imported here: the child's PYTHONPATH picks the tree
+    from chassisfe.manoeuvres import runner as manoeuvre
 
     out = {"cpu_dynamic_s": 0.0}
     inner = manoeuvre._run_phases

@@ -1,7 +1,7 @@
 """The steering force along the rack in the steady skidpad (multibody car, Magic Formula slip
 tyres) against the quasi-static state at the same accelerations (docs/loadcases.md), with the
 tyres' aligning moment as modelled and switched off in both (the quasi-static state with the
-steering held, the tyres at their real contact points: analyses/quasi_static.py). A study,
+steering held, the tyres at their real contact points: analyses/loads/quasi_static.py). A study,
 not a speed measurement.
 
 At ``chassisfe skidpad``'s defaults (3-node beams x 4 per member, 20 fixed-interface modes;
@@ -33,10 +33,11 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 
 
 def child(aligning_moment: bool, radius: float | None = None, coarse: bool = False) -> None:
-    from chassisfe.analyses import critical, quasi_static
+    from chassisfe.manoeuvres import critical
+    from chassisfe.analyses.loads import quasi_static
     from chassisfe.fe.mesh import MeshOptions
     from chassisfe.io.vehicle_folder import load_vehicle
-    from chassisfe.mbd import tyre_force
+    from chassisfe.manoeuvres.tyres import force as tyre_force
     from chassisfe.model.loadcases import AccelerationState
 
     if not aligning_moment:

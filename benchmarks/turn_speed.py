@@ -31,7 +31,8 @@ the thesis's value, so nothing slides; the rigid kinematics were already the def
                                                           # spindle joint order, side by side
 
 ``--old-joint`` runs the rolling and slip turns a second time with the spindle's revolute joint
-in its old order [upright, wheel] (``mbd.wheels.WHEEL_FIRST = False``, docs/multibody.md) and
+in its old order [upright, wheel] (``manoeuvres.tyres.wheels.WHEEL_FIRST = False``,
+docs/multibody.md) and
 prints the wall times, real-time factors and the difference in the answer (steady lateral
 acceleration) of the two orders.
 
@@ -65,8 +66,8 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 
 
 def child(spec: dict) -> dict:
-    from chassisfe.analyses.turn import TurnOptions, run
-    from chassisfe.mbd import wheels
+    from chassisfe.manoeuvres.turn import TurnOptions, run
+    from chassisfe.manoeuvres.tyres import wheels
 
     wheels.WHEEL_FIRST = spec.get("wheel_first", True)
     from chassisfe.io.vehicle_folder import load_vehicle

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from chassisfe.analyses.modal import run_free_free
+from chassisfe.analyses.modal.free_free import run_free_free
 from chassisfe.errors import InputError
 from chassisfe.io.abaqus_input import read_abaqus
 from chassisfe.io.calculix_deck import write_deck

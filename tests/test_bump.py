@@ -14,14 +14,14 @@ import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
-from chassisfe.analyses.bump import BumpOptions, run
+from chassisfe.manoeuvres.bump import BumpOptions, run
 from chassisfe.assembly.vehicle import build_vehicle_model
 from chassisfe.cli import app
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle
-from chassisfe.mbd import bump as bump_module
-from chassisfe.mbd.bump import BumpManoeuvre, cam_bump
-from chassisfe.mbd.manoeuvre import run_manoeuvre
+from chassisfe.manoeuvres import bump as bump_module
+from chassisfe.manoeuvres.bump import BumpManoeuvre, cam_bump
+from chassisfe.manoeuvres.runner import run_manoeuvre
 from chassisfe.mbd.vehicle import MBDOptions, build_vehicle_mbd
 from chassisfe.model.connectors import ConnectorBehaviour
 

@@ -4,8 +4,8 @@ own checks (docs/validation.md)."""
 import numpy as np
 import pytest
 
-from chassisfe.analyses import twist
-from chassisfe.analyses.modal import run_free_free
+from chassisfe.analyses.statics import twist
+from chassisfe.analyses.modal.free_free import run_free_free
 from chassisfe.io.vehicle_folder import load_vehicle
 
 from paths import EXAMPLE

@@ -29,8 +29,8 @@ import numpy as np
 import pytest
 import yaml
 
-from chassisfe.analyses import twist
-from chassisfe.analyses.modal import run_free_free
+from chassisfe.analyses.statics import twist
+from chassisfe.analyses.modal.free_free import run_free_free
 from chassisfe.io.vehicle_folder import load_vehicle
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses.calibration import calibrate, parameter_value, with_parameters
-from chassisfe.analyses.correlation import measured_series, synthetic_log
-from chassisfe.analyses.recreations import (CorrelateOptions, logged_speed, recreate,
-                                            with_gauges)
+from chassisfe.analyses.testdata.calibration import calibrate, parameter_value, with_parameters
+from chassisfe.analyses.testdata.correlation import measured_series, synthetic_log
+from chassisfe.analyses.testdata.recreations import (CorrelateOptions, logged_speed, recreate,
+                                                     with_gauges)
 from chassisfe.cli import app
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.channel_map import load_channel_map

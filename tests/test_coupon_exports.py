@@ -12,7 +12,7 @@ import json
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses.coupons import reduce_coupons
+from chassisfe.analyses.testdata.coupons import reduce_coupons
 from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.io.coupon_file import load_coupons, read_record

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses.coupons import reduce_coupons, simulated_coupons
+from chassisfe.analyses.testdata.coupons import reduce_coupons, simulated_coupons
 from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.fe.laminate import build_laminate

@@ -16,14 +16,15 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses import critical, quasi_static
+from chassisfe.manoeuvres import critical
+from chassisfe.analyses.loads import quasi_static
 from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.model.loadcases import AccelerationState
 from chassisfe.io.vehicle_folder import load_vehicle
-from chassisfe.mbd.drivers import peak_slip_ratio
-from chassisfe.mbd.launch import traction_limit
+from chassisfe.manoeuvres.drivers import peak_slip_ratio
+from chassisfe.manoeuvres.launch import traction_limit
 from chassisfe.model.tyre import magic_formula
 
 pytest.importorskip("exudyn")
@@ -255,7 +256,7 @@ def test_skidpad_against_quasi_static_differs_by_the_steer_angle(vehicle, skidpa
     share to within 2 points of the quasi-static one (measured 16 of 177 N; 43.0 against
     44.0 %). The total lateral transfer sum y_i F_z,i needs no extrapolation: it agrees
     within 3 % at each radius, the spinning wheels' gyroscopic moment included
-    (analyses/quasi_static.py; without it 7 %). docs/loadcases.md."""
+    (analyses/loads/quasi_static.py; without it 7 %). docs/loadcases.md."""
     vm = quasi_static.state_model(vehicle, COARSE["mesh"], "held")
     y = {c.name: float(c.point("WHEEL_CENTRE")[1]) for c in vm.suspension.corners}
     gaps, shares, inverse = [], [], []
@@ -285,7 +286,7 @@ def test_steady_skidpad_agrees_with_the_quasi_static_case(vehicle, wide_skidpad)
     steered front takes less of the lateral transfer, moving the outer front spring pickup
     by 5.3 % of the largest pickup load, the test above), the quasi-static state at the
     skidpad's measured steady accelerations (through the FE
-    suspension, analyses/quasi_static.py) against the multibody car's steady pickup loads in
+    suspension, analyses/loads/quasi_static.py) against the multibody car's steady pickup loads in
     chassis axes (last 0.5 s): the axle loads within 5 % (measured front +3.4 %, rear -2.2 %:
     not isolated, docs/loadcases.md), the spring and push/pull-rod
     pickups within 5 % of the largest pickup load. (The front/rear split of the lateral

@@ -8,7 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from chassisfe.analyses import twist
+from chassisfe.analyses.statics import twist
 from chassisfe.io.bare_frame import bare_vehicle, read_frame
 from chassisfe.io.vehicle_folder import load_vehicle
 from chassisfe.model.layout import cross_sections, derive_stations

@@ -1,4 +1,4 @@
-"""Load distillation (analyses/distill.py) and the Dask batch of ``chassisfe loads``: the
+"""Load distillation (analyses/loads/distill.py) and the Dask batch of ``chassisfe loads``: the
 recorded loads balance the chassis, the distilled cases balance under inertia relief, the
 FFRF body's deformation matches its equivalent static load case where the car is static or
 cruising (the dynamic part flagged elsewhere), and one failing task of a batch loses nothing
@@ -15,12 +15,12 @@ import pytest
 
 from chassis_balance import force_imbalance
 
-from chassisfe.analyses.bump import BumpOptions, run
-from chassisfe.analyses.distill import TOLERANCE, distill
-from chassisfe.analyses.loads import Task, make_tasks, run_batch
+from chassisfe.manoeuvres.bump import BumpOptions, run
+from chassisfe.analyses.loads.distill import TOLERANCE, distill
+from chassisfe.analyses.loads.study import Task, make_tasks, run_batch
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle
-from chassisfe.mbd.contract import SolverSettings
+from chassisfe.manoeuvres.contract import SolverSettings
 
 pytest.importorskip("exudyn")
 pytestmark = pytest.mark.slow
@@ -197,7 +197,7 @@ def test_the_drive_torque_on_the_frame_is_in_the_slip_tyre_cases(vehicle):
     the chassis (1001 N m of moment left in the ramp without it, 0.28 of the largest pickup
     load times the chassis's size) and the FFRF body's dynamic part at the ramp's instant is
     small (measured 0.4-2.8 %)."""
-    from chassisfe.analyses import critical
+    from chassisfe.manoeuvres import critical
 
     r = critical.run(vehicle, critical.BrakingOptions(
         speed=5.0, ramp_time=0.8, hold_time=0.1, end_speed=3.0, n_modes=10, mesh=COARSE))

@@ -1,4 +1,4 @@
-"""The equivalent-static-loads loop with manoeuvres (analyses/esl.py, ``chassisfe optimise
+"""The equivalent-static-loads loop with manoeuvres (analyses/design/esl.py, ``chassisfe optimise
 --refresh-loads --refresh-manoeuvres``): the envelope change by hand, the option's one-line
 error, and one outer iteration with a short bump run on Dask on the hand-made and on the
 optimised car (slow)."""
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses import esl
-from chassisfe.analyses.loads import make_tasks
-from chassisfe.analyses.optimise import OptimiseOptions
+from chassisfe.analyses.design import esl
+from chassisfe.analyses.loads.study import make_tasks
+from chassisfe.analyses.design.optimise import OptimiseOptions
 from chassisfe.cli import app
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.design_file import load_design

@@ -254,7 +254,7 @@ def test_corners_pickups_and_mirror_images(nodes, vehicle_spec, suspension_spec)
 
 
 def test_folder_loads_and_motion_ratio_is_near_the_design_goal():
-    from chassisfe.analyses.kinematics import sweep_corner
+    from chassisfe.kinematics.corner import sweep_corner
     from chassisfe.io.vehicle_folder import load_vehicle
 
     suspension = load_vehicle(EXAMPLE).require_suspension()

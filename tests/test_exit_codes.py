@@ -25,9 +25,10 @@ import pytest
 from cli_runner import run_cli
 from paths import EXAMPLE
 
-from chassisfe.analyses import loads, registry
+from chassisfe.analyses.loads import study as loads
+from chassisfe.manoeuvres import registry
 from chassisfe.analyses.cluster import max_workers, parse_scheduler
-from chassisfe.analyses.loads import TaskResult, make_tasks
+from chassisfe.analyses.loads.study import TaskResult, make_tasks
 from chassisfe.errors import InputError
 
 ALL = ("bump", "turn", "braking", "launch", "skidpad", "turn-braking")
@@ -108,7 +109,7 @@ def test_vehicle_dependent_option_is_refused_before_the_quasi_static_states(tmp_
     read, before anything is solved."""
     def never(*a, **k):
         raise AssertionError("solved before the tasks were checked")
-    monkeypatch.setattr("chassisfe.analyses.quasi_static.run", never)
+    monkeypatch.setattr("chassisfe.analyses.loads.quasi_static.run", never)
     for args, what in ((["--manoeuvres", "skidpad", "--set", "skidpad.radius=1"], "rack"),
                        (["--manoeuvres", "bump", "--set", "bump.corners=XX"], "corners")):
         out = tmp_path / "out"

@@ -1,5 +1,5 @@
 """The chassis's floating-frame inertia terms (mbd/ffrf_terms.py) against exudyn's own
-(``computeFFRFterms=True``), and the Newton-matrix renewal rule (mbd/newton_matrix.py)."""
+(``computeFFRFterms=True``), and the Newton-matrix renewal rule (manoeuvres/newton_matrix.py)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from frames import box_frame
 
 from chassisfe.fe.mesh import MeshOptions, frame_model
 from chassisfe.mbd import GRAVITY_SAE, add_flexible_chassis, reduce_chassis
-from chassisfe.mbd.newton_matrix import MAX_DOUBLINGS, NewtonMatrixRenewal
+from chassisfe.manoeuvres.newton_matrix import MAX_DOUBLINGS, NewtonMatrixRenewal
 
 BOX_CORNERS = ["S00", "S01", "S20", "S21"]
 

@@ -9,7 +9,7 @@ import pytest
 import yaml
 from cli_runner import run_cli as _run
 
-from chassisfe.analyses.kinematics import solve_corner
+from chassisfe.kinematics.corner import solve_corner
 from chassisfe.errors import InputError
 from chassisfe.io.hardpoint_table import corner_points, read_hardpoint_table
 from chassisfe.io.vehicle_folder import load_vehicle

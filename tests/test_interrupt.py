@@ -15,8 +15,8 @@ from typer.testing import CliRunner
 
 from chassisfe.cli import app
 from chassisfe.io import outdir
-from chassisfe.mbd import bump as bump_module
-from chassisfe.mbd import manoeuvre as runner
+from chassisfe.manoeuvres import bump as bump_module
+from chassisfe.manoeuvres import runner
 from paths import EXAMPLE
 
 

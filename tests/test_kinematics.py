@@ -8,10 +8,10 @@ import pytest
 from scipy.optimize import brentq, minimize_scalar
 from typer.testing import CliRunner
 
-from chassisfe.analyses.kinematics import (LinkageLockError, motion_ratio, solve_corner,
-                                           sweep_corner, sweep_rack)
-from chassisfe.analyses.steering import (ackermann_percent, rack_range, rack_travel_for_radius,
-                                         steering_calibration)
+from chassisfe.kinematics.corner import (LinkageLockError, motion_ratio, solve_corner,
+                                         sweep_corner, sweep_rack)
+from chassisfe.kinematics.steering import (ackermann_percent, rack_range, rack_travel_for_radius,
+                                           steering_calibration)
 from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.io.suspension_file import parse_suspension

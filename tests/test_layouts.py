@@ -14,9 +14,9 @@ from scipy.optimize import fsolve, least_squares, minimize_scalar
 from scipy.spatial.transform import Rotation
 from typer.testing import CliRunner
 
-from chassisfe.analyses import actuation
-from chassisfe.analyses import roll_stiffness as rs
-from chassisfe.analyses.kinematics import solve_corner
+from chassisfe.analyses.statics import actuation
+from chassisfe.analyses.statics import roll_stiffness as rs
+from chassisfe.kinematics.corner import solve_corner
 from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions

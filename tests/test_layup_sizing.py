@@ -12,10 +12,10 @@ import pytest
 import scipy.sparse as sp
 from sensitivities import RESPONSES, central_differences
 
-from chassisfe.analyses import sizing_panels as panels
-from chassisfe.analyses.discrete import DiscreteDesigns, layup_ok, round_up
-from chassisfe.analyses.esl import load_change
-from chassisfe.analyses.optimise import ChassisProblem, TargetValues
+from chassisfe.analyses.design import sizing_panels as panels
+from chassisfe.analyses.design.discrete import DiscreteDesigns, layup_ok, round_up
+from chassisfe.analyses.design.esl import load_change
+from chassisfe.analyses.design.optimise import ChassisProblem, TargetValues
 from chassisfe.errors import InputError
 from chassisfe.fe.laminate import build_laminate
 from chassisfe.fe.shell import ShellBlock, mesh_patch
@@ -226,7 +226,7 @@ def test_separation_raises_the_frequency_target():
     on-suspension rigid-chassis mode plus the separation; without the modes, an error."""
     from types import SimpleNamespace
 
-    from chassisfe.analyses.optimise import target_values
+    from chassisfe.analyses.design.optimise import target_values
 
     text = _DESIGN + "targets:\n  torsion_frequency: {min_hz: 20}\n" \
         "  torsion_separation: {above_suspension_hz: 30}\n"
@@ -256,7 +256,7 @@ def test_panel_sensitivities_match_central_differences():
     adjoint and the eigenvalue derivative through the shells' parts and the smeared-face
     Jacobian) against central differences (step 1e-3 of the variable), within 1e-4
     relative; then the layup-rule constraints and the rounded-up layups."""
-    from chassisfe.analyses.sizing import SizingModel
+    from chassisfe.analyses.design.sizing import SizingModel
     from chassisfe.io.vehicle_folder import load_vehicle
     from paths import EXAMPLE
 

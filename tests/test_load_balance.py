@@ -17,7 +17,8 @@ import pytest
 from chassis_balance import case_residuals, tube_inertia
 from cli_runner import run_cli
 
-from chassisfe.analyses import quasi_static, strength
+from chassisfe.analyses.loads import quasi_static
+from chassisfe.analyses.strength import study as strength
 from chassisfe.assembly.chassis import build_chassis
 from chassisfe.assembly.loads import balanced, require_balance
 from chassisfe.errors import LoadBalanceError

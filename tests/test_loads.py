@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses import chassis_loads, quasi_static
+from chassisfe.analyses.loads import chassis_loads, quasi_static
 from chassisfe.assembly.chassis import build_chassis
 from chassisfe.assembly.loads import load_vector
 from chassisfe.cli import app
@@ -103,7 +103,8 @@ def test_quasi_static_wheel_loads_obey_rigid_body_statics(result, states):
     contact points: sum Fz = n_z m g, sum x_i Fz_i = m (n_z g x_c - a_x h) - a_x S,
     sum y_i Fz_i = m (n_z g y_c - a_y h) - a_y S, h the centre of mass's height above the
     ground, S = sum I_s / r the wheels' spin inertia over their radius (the gyroscopic roll
-    moment and the spin's pitch moment, analyses/quasi_static.py), less the d'Alembert forces of
+    moment and the spin's pitch moment, analyses/loads/quasi_static.py), less the d'Alembert forces
+    of
     the yaw acceleration alpha that the aligning moments leave (-alpha M r_yaw, their moment
     about the ground below the centre of mass M_x added, M_y taken away); the tyres take
     m (a_x, a_y)."""

@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from chassisfe.analyses.correlation import measured_series
-from chassisfe.analyses.recreations import logged_speed
-from chassisfe.analyses.signals import Series, estimate_lag, lowpass, metrics, process, resample
+from chassisfe.analyses.testdata.correlation import measured_series
+from chassisfe.analyses.testdata.recreations import logged_speed
+from chassisfe.analyses.testdata.signals import (Series, estimate_lag, lowpass, metrics, process,
+                                                 resample)
 from chassisfe.errors import InputError
 from chassisfe.io.channel_map import load_channel_map
 from chassisfe.io.logger_csv import read_log

@@ -1,4 +1,5 @@
-"""The manoeuvre and tyre contracts (mbd/manoeuvre.py, mbd/tyres.py): the smallest manoeuvre
+"""The manoeuvre and tyre contracts (manoeuvres/runner.py, manoeuvres/tyres/models.py): the
+smallest manoeuvre
 (the thesis's speed step, Table 6.2) on the one runner, errors in user functions reported as
 such, the tyre registry's defaults, and strict vehicle and tyre files."""
 
@@ -12,14 +13,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from chassisfe.analyses.manoeuvre import ModelOptions, simulate
-from chassisfe.analyses.turn import TurnOptions
+from chassisfe.manoeuvres.simulate import ModelOptions, simulate
+from chassisfe.manoeuvres.turn import TurnOptions
 from chassisfe.errors import InputError, UserFunctionError
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.tyre_file import parse_tyre
 from chassisfe.io.vehicle_folder import load_vehicle
-from chassisfe.mbd import speed_step
-from chassisfe.mbd.tyres import TYRES
+from chassisfe.manoeuvres import speed_step
+from chassisfe.manoeuvres.tyres.models import TYRES
 from chassisfe.model.tyre import PACEJKA_205_60R15
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "fsae2012"

@@ -13,7 +13,7 @@ import shutil
 import numpy as np
 import pytest
 
-from chassisfe.analyses import twist
+from chassisfe.analyses.statics import twist
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle

@@ -25,7 +25,7 @@ from typer.testing import CliRunner
 
 from chassisfe.units import STANDARD_GRAVITY
 from chassisfe.assembly import occupants as of
-from chassisfe.analyses import suspension_modal as sm
+from chassisfe.analyses.modal import on_suspension as sm
 from chassisfe.assembly.vehicle import build_vehicle_model
 from chassisfe.cli import app
 from chassisfe.errors import InputError
@@ -33,10 +33,10 @@ from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.occupants_file import load_occupants
 from chassisfe.io.vehicle_folder import load_vehicle
 from chassisfe.mbd.bodies import CHASSIS, suspension_layout
-from chassisfe.mbd.history import pickup_forces_now
+from chassisfe.manoeuvres.history import pickup_forces_now
 from chassisfe.mbd.linear import fe_twin, mbd_frequencies, twin_modes
 from chassisfe.mbd.occupants import held_mount_frequencies
-from chassisfe.mbd.settle import settle
+from chassisfe.manoeuvres.settle import settle
 from chassisfe.mbd.vehicle import MBDOptions, build_vehicle_mbd, interface_nodes
 
 exu = pytest.importorskip("exudyn")

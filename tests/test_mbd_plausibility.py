@@ -49,7 +49,7 @@ def _vm(size_m: float = 2.0):
 
 
 def test_a_moment_beyond_the_largest_force_across_the_frame_is_named():
-    from chassisfe.mbd.records import implausible_moments, moment_message
+    from chassisfe.manoeuvres.records import implausible_moments, moment_message
 
     assert implausible_moments(_vm(), _dataset(2999.0)) == []      # 1.5 kN x 2 m = 3 kN m
     (bad,) = implausible_moments(_vm(), _dataset(7.8e11))
@@ -60,7 +60,7 @@ def test_a_moment_beyond_the_largest_force_across_the_frame_is_named():
 
 
 def test_loads_refuses_to_distil_an_implausible_moment():
-    from chassisfe.analyses.distill import distill
+    from chassisfe.analyses.loads.distill import distill
 
     result = SimpleNamespace(vehicle_mbd=_vm(), dataset=_dataset(7.8e11),
                              record=SimpleNamespace(manoeuvre=SimpleNamespace(name="bump")))
@@ -108,7 +108,7 @@ def toe_steering_deck(tmp_path_factory):
 
 
 def _bump(vehicle):
-    from chassisfe.analyses.bump import BumpOptions, run
+    from chassisfe.manoeuvres.bump import BumpOptions, run
 
     return run(vehicle, BumpOptions(ramp_time=1.0, hold_time=0.3, after=0.3, n_modes=6,
                                     mesh=MESH))

@@ -25,17 +25,17 @@ import numpy as np
 import pytest
 
 from chassisfe.units import STANDARD_GRAVITY
-from chassisfe.analyses import suspension_modal as sm
-from chassisfe.analyses.kinematics import motion_ratio
+from chassisfe.analyses.modal import on_suspension as sm
+from chassisfe.kinematics.corner import motion_ratio
 from chassisfe.assembly.vehicle import build_vehicle_model
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.fe.solvers import solve_modes
 from chassisfe.io.vehicle_folder import load_vehicle
 from chassisfe.mbd.bodies import rigid_link_mobility, suspension_layout
 from chassisfe.mbd.connectors import RigidMount, add_connector, force_on_b
-from chassisfe.mbd.history import pickup_forces_now
+from chassisfe.manoeuvres.history import pickup_forces_now
 from chassisfe.mbd.linear import fe_twin, mbd_frequencies, twin_modes
-from chassisfe.mbd.settle import settle
+from chassisfe.manoeuvres.settle import settle
 from chassisfe.mbd.vehicle import MBDOptions, build_vehicle_mbd
 from chassisfe.model.connectors import CONNECTOR_TYPES, ConnectorBehaviour, make_connector
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from chassisfe.analyses.quasi_static import solve_state, state_model
+from chassisfe.analyses.loads.quasi_static import solve_state, state_model
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle
 from chassisfe.model.loadcases import AccelerationState
@@ -53,9 +53,9 @@ def _settled_pickup_forces(vehicle, held: bool):
     pinned as the manoeuvres pin them: the linkage's loads are then statically determinate
     but for the split of an A-arm's axial load between its pivots. ``held=False``: the
     pins as before the fix (the rear UR3 pinned too)."""
-    from chassisfe.mbd.history import pickup_forces_now
+    from chassisfe.manoeuvres.history import pickup_forces_now
     from chassisfe.mbd.options import MBDOptions
-    from chassisfe.mbd.settle import simulation_settings
+    from chassisfe.manoeuvres.settle import simulation_settings
     from chassisfe.mbd.vehicle import build_vehicle_mbd
 
     vm = build_vehicle_mbd(vehicle, MBDOptions(mesh=MESH, occupants=False, n_modes=6))
@@ -76,7 +76,7 @@ def _settled_pickup_forces(vehicle, held: bool):
 @pytest.mark.slow
 def test_the_deck_cars_toe_links_carry_the_fe_share_at_rest():
     """Independent: the FE vehicle model's 1 g quasi-static state (elastic members, each tyre
-    on a vertical spring at its contact point, ``analyses/quasi_static.py``). The rear toe
+    on a vertical spring at its contact point, ``analyses/loads/quasi_static.py``). The rear toe
     link is a two-force rod, its load determinate: FE 2.2 N, multibody 2.0 N; with the rear
     UR3 pinned as before, 0.3 kN (LR) and 1.1 kN (RR: its patch free in y) of fight."""
     vehicle = load_vehicle(EXAMPLES / "deck_table")

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from chassisfe import load_vehicle
-from chassisfe.analyses import suspension_modal
-from chassisfe.analyses.modal import run_free_free
+from chassisfe.analyses.modal import on_suspension as suspension_modal
+from chassisfe.analyses.modal.free_free import run_free_free
 from chassisfe.fe.classify import (CATEGORIES, FREE_FREE_KINDS, SUSPENSION_KINDS, mode_shares,
                                    name_mode, name_modes, rigid_fit, with_unsprung)
 from chassisfe.fe.mesh import MeshOptions

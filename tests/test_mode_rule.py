@@ -8,12 +8,12 @@ import pytest
 
 from frames import box_frame
 
-from chassisfe.analyses.bump import BumpOptions
-from chassisfe.analyses.manoeuvre import ModelOptions, smallest_step
+from chassisfe.manoeuvres.bump import BumpOptions
+from chassisfe.manoeuvres.simulate import ModelOptions, smallest_step
 from chassisfe.fe.mesh import MeshOptions, frame_model
 from chassisfe.mbd import condense_rotations, craig_bampton_modes
 from chassisfe.mbd.modes import fixed_interface_frequencies
-from chassisfe.mbd.speed_step import SpeedStep
+from chassisfe.manoeuvres.speed_step import SpeedStep
 from chassisfe.mbd.options import STEPS_PER_PERIOD, mode_cutoff_hz
 
 CORNERS = ["S00", "S01", "S20", "S21"]

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from chassisfe.analyses import occupants as occupants_analysis
+from chassisfe.analyses.statics import occupants as occupants_analysis
 from chassisfe.assembly import occupants as of
 from chassisfe.assembly.chassis import build_chassis
 from chassisfe.errors import InputError

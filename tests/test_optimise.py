@@ -11,12 +11,14 @@ import pytest
 from typer.testing import CliRunner
 from sensitivities import RESPONSES, central_differences
 
-from chassisfe.analyses import modal, strength, twist
-from chassisfe.analyses.optimise import minimise
-from chassisfe.analyses.sizing import SizingModel
-from chassisfe.analyses.ten_bar import (PUBLISHED_STRESS_ONLY_LB, PUBLISHED_WEIGHT_LB,
-                                        TenBarTruss)
-from chassisfe.analyses.twist import twist_load_case
+from chassisfe.analyses.modal import free_free as modal
+from chassisfe.analyses.strength import study as strength
+from chassisfe.analyses.statics import twist
+from chassisfe.analyses.design.optimise import minimise
+from chassisfe.analyses.design.sizing import SizingModel
+from chassisfe.analyses.design.ten_bar import (PUBLISHED_STRESS_ONLY_LB, PUBLISHED_WEIGHT_LB,
+                                               TenBarTruss)
+from chassisfe.analyses.statics.twist import twist_load_case
 from chassisfe.assembly.chassis import build_chassis
 from chassisfe.cli import app
 from chassisfe.errors import InputError
@@ -212,7 +214,7 @@ def test_nsga2_on_a_dask_scheduler_address(sizing):
     in-process evaluation, and the front is non-dominated."""
     from dask.distributed import LocalCluster
 
-    from chassisfe.analyses import pareto
+    from chassisfe.analyses.design import pareto
 
     rng = np.random.default_rng(0)
     X = np.column_stack([rng.integers(0, len(g.sizes), 4) for g in sizing.design.groups])
@@ -229,11 +231,11 @@ def test_nsga2_on_a_dask_scheduler_address(sizing):
 
 @pytest.mark.slow
 def test_most_torsion_frequency_at_the_hand_made_mass(sizing):
-    """analyses/frequency_study.py on the Base: SLSQP maximising the torsion frequency at
+    """analyses/design/frequency_study.py on the Base: SLSQP maximising the torsion frequency at
     mass <= the hand-made mass ends feasible (mass cap, tube KS, rule sizes) with a higher
     frequency than the hand-made gauges, and its objective's gradient is -df/f0."""
-    from chassisfe.analyses.frequency_study import MaxFrequencyProblem
-    from chassisfe.analyses.optimise import minimise
+    from chassisfe.analyses.design.frequency_study import MaxFrequencyProblem
+    from chassisfe.analyses.design.optimise import minimise
 
     initial = sizing.evaluate(sizing.x0, gradients=False)
     problem = MaxFrequencyProblem(sizing, 1.0, initial.mass, initial.frequency)

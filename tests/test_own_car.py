@@ -9,7 +9,7 @@ import pytest
 import yaml
 from cli_runner import run_cli as _run
 
-from chassisfe.analyses import twist
+from chassisfe.analyses.statics import twist
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.hardpoint_table import read_hardpoint_table

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from chassis_balance import force_imbalance
 
-from chassisfe.analyses.bump import BumpOptions, run
+from chassisfe.manoeuvres.bump import BumpOptions, run
 from chassisfe.io.vehicle_folder import load_vehicle
 
 pytest.importorskip("exudyn")

@@ -12,7 +12,8 @@ from scipy.sparse.linalg import spsolve
 from scipy.spatial.transform import Rotation
 from typer.testing import CliRunner
 
-from chassisfe.analyses import strength, twist
+from chassisfe.analyses.strength import study as strength
+from chassisfe.analyses.statics import twist
 from chassisfe.cli import app
 
 from chassisfe.fe.failure import (check_laminate, dimpling_stress, hashin, max_stress,

@@ -10,11 +10,11 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from chassisfe.analyses import twist
+from chassisfe.analyses.statics import twist
 from chassisfe.assembly.chassis import build_chassis
-from chassisfe.analyses.modal import run_free_free
-from chassisfe.analyses.panel_study import (PlateOptions, laminate_of, navier_frequency,
-                                            plate_frequencies, run_cores, with_core)
+from chassisfe.analyses.modal.free_free import run_free_free
+from chassisfe.analyses.modal.panel_study import (PlateOptions, laminate_of, navier_frequency,
+                                                  plate_frequencies, run_cores, with_core)
 from chassisfe.assembly.panels import mesh_loft
 from chassisfe.fe.tie import locate_on_beams
 from chassisfe.io.panels_file import parse_panels

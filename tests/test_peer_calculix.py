@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from chassisfe.analyses import twist
-from chassisfe.analyses.modal import run_free_free
+from chassisfe.analyses.statics import twist
+from chassisfe.analyses.modal.free_free import run_free_free
 from chassisfe.analyses.peer import ccx_free_free, ccx_twist
 from chassisfe.fe.mesh import MeshOptions, frame_model
 from chassisfe.fe.solvers import solve_static

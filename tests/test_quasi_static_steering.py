@@ -1,8 +1,8 @@
 """The quasi-static states' steering and contact patch (issue 25, items 2-4;
-analyses/quasi_static.py): the front share of the lateral load transfer against Milliken's
+analyses/loads/quasi_static.py): the front share of the lateral load transfer against Milliken's
 closed form with the model's own roll stiffnesses and roll-centre heights, the rack held or
 free, and the rack force against the virtual work of the tyre forces and aligning moments
-through the rigid-link steering kinematics (analyses/kinematics.py, an independent model)."""
+through the rigid-link steering kinematics (kinematics/corner.py, an independent model)."""
 
 from __future__ import annotations
 
@@ -11,8 +11,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from chassisfe.analyses import quasi_static, roll_stiffness
-from chassisfe.analyses.kinematics import reach, solve_corner
+from chassisfe.analyses.loads import quasi_static
+from chassisfe.analyses.statics import roll_stiffness
+from chassisfe.kinematics.corner import reach, solve_corner
 from chassisfe.fe.dofs import DOFS_PER_NODE
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle

@@ -1,4 +1,5 @@
-"""Recreating a logged turn (analyses/logged_inputs.py, analyses/recreations.py): a log made
+"""Recreating a logged turn (analyses/testdata/logged_inputs.py, analyses/testdata/recreations.py):
+a log made
 by the model's connector turn (8 m/s, R = 15 m right, a 0.3 s steer ramp, 10 deg) with
 noise and a clock offset, written as a MoTeC CSV; the inputs read back from it are the run's:
 the speed, the radius and direction from the logged rack through the steering calibration
@@ -13,12 +14,12 @@ import math
 import numpy as np
 import pytest
 
-from chassisfe.analyses.correlation import measured_series, synthetic_log
-from chassisfe.analyses.logged_inputs import (ANGLE_MARGIN, launch_inputs, skidpad_inputs,
-                                              turn_inputs)
-from chassisfe.analyses.recreations import CorrelateOptions, manoeuvre_options
-from chassisfe.analyses.signals import Series
-from chassisfe.analyses.turn import TurnOptions, run as run_turn, steering_input
+from chassisfe.analyses.testdata.correlation import measured_series, synthetic_log
+from chassisfe.analyses.testdata.logged_inputs import (ANGLE_MARGIN, launch_inputs,
+                                                       skidpad_inputs, turn_inputs)
+from chassisfe.analyses.testdata.recreations import CorrelateOptions, manoeuvre_options
+from chassisfe.analyses.testdata.signals import Series
+from chassisfe.manoeuvres.turn import TurnOptions, run as run_turn, steering_input
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.channel_map import load_channel_map
 from chassisfe.io.logger_csv import read_log

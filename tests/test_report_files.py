@@ -69,7 +69,7 @@ def test_rotation_matches_the_history_angles():
                      "yaw": ("time", [yaw])})
     R = _rotation(ds)[0]
     assert np.allclose(R @ R.T, np.eye(3))
-    # as mbd/manoeuvre.py and mbd/turn.py read them back
+    # as manoeuvres/runner.py and manoeuvres/connector_turn.py read them back
     assert np.isclose(np.arctan2(R[2, 1], R[2, 2]), roll)
     assert np.isclose(np.arcsin(-R[2, 0]), pitch)
     assert np.isclose(np.arctan2(R[1, 0], R[0, 0]), yaw)

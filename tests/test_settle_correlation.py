@@ -10,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from chassisfe.analyses.calibration import calibrate
-from chassisfe.analyses.correlation import measured_series, synthetic_log
-from chassisfe.analyses.recreations import CorrelateOptions, run_test
-from chassisfe.analyses.signals import Series
+from chassisfe.analyses.testdata.calibration import calibrate
+from chassisfe.analyses.testdata.correlation import measured_series, synthetic_log
+from chassisfe.analyses.testdata.recreations import CorrelateOptions, run_test
+from chassisfe.analyses.testdata.signals import Series
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.channel_map import load_channel_map

@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses.bump import BumpOptions, run
+from chassisfe.manoeuvres.bump import BumpOptions, run
 from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle
-from chassisfe.mbd.bump import BumpManoeuvre
+from chassisfe.manoeuvres.bump import BumpManoeuvre
 
 pytest.importorskip("exudyn")
 

@@ -1,4 +1,4 @@
-"""The slip tyre's loads on the multibody wheels (chassisfe.mbd.tyre_force): the contact's
+"""The slip tyre's loads on the multibody wheels (chassisfe.manoeuvres.tyres.force): the contact's
 closed forms (vertical load k pen + c pen', the force at the contact point), one evaluation
 of all four wheels equal to four of one, and the loads evaluated once per system state."""
 
@@ -7,8 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from chassisfe.mbd.tyre_force import SlipTyres, WheelSet, contact_forces
-from chassisfe.mbd.wheels import Wheel
+from chassisfe.manoeuvres.tyres.force import SlipTyres, WheelSet, contact_forces
+from chassisfe.manoeuvres.tyres.wheels import Wheel
 from chassisfe.model.tyre import PACEJKA_205_60R15, magic_formula
 
 pytest.importorskip("exudyn")

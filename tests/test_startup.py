@@ -106,9 +106,9 @@ def _option_help(command: str, option: str) -> str:
 def test_help_names_every_registered_manoeuvre_and_tyre():
     """The names the help texts list without importing the registries (commands/loads.py,
     commands/turn.py) are the registries' names."""
-    from chassisfe.analyses.registry import MANOEUVRES
+    from chassisfe.manoeuvres.registry import MANOEUVRES
     from chassisfe.commands.loads import MANOEUVRE_NAMES
-    from chassisfe.mbd.tyres import TYRES
+    from chassisfe.manoeuvres.tyres.models import TYRES
 
     assert MANOEUVRE_NAMES.split(", ") == list(MANOEUVRES)
     assert MANOEUVRE_NAMES in _option_help("loads", "--manoeuvres")

@@ -1,4 +1,4 @@
-"""Strain gauges from the model (analyses/strain_gauges.py): a cantilever tube under tip
+"""Strain gauges from the model (analyses/testdata/strain_gauges.py): a cantilever tube under tip
 loads, the gauge's strain by hand from statics and Hooke's law (exact for the 2-node beam,
 whose end loads are exact), every direction, a reversed member and a gauge placed by the
 direction it faces."""
@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from chassisfe.analyses.strain_gauges import frame_block, gauge_strains, locate
+from chassisfe.analyses.testdata.strain_gauges import frame_block, gauge_strains, locate
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions, frame_model
 from chassisfe.fe.solvers import solve_static

@@ -1,4 +1,4 @@
-"""Strength of the tubes (analyses/strength.py): section forces against hand statics, tube
+"""Strength of the tubes (analyses/strength/study.py): section forces against hand statics, tube
 stresses against the closed form, Euler/Johnson buckling, welded allowables, the command."""
 
 from __future__ import annotations
@@ -11,7 +11,8 @@ from typer.testing import CliRunner
 
 from beam_statics import clamped_section_forces
 
-from chassisfe.analyses import strength, twist
+from chassisfe.analyses.strength import study as strength
+from chassisfe.analyses.statics import twist
 from chassisfe.cli import app
 from chassisfe.fe.beam_forces import tube_stresses
 from chassisfe.fe.mesh import MeshOptions

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses import strength
+from chassisfe.analyses.strength import study as strength
 from chassisfe.cli import app
 from chassisfe.fe.failure import PLY_MODES, criterion_terms, ply_reserve
 from chassisfe.fe.mesh import MeshOptions

@@ -5,8 +5,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from chassisfe.analyses import actuation, suspension_modal, twist
-from chassisfe.analyses.kinematics import motion_ratio
+from chassisfe.analyses.statics import actuation, twist
+from chassisfe.analyses.modal import on_suspension as suspension_modal
+from chassisfe.kinematics.corner import motion_ratio
 from chassisfe.io.vehicle_folder import load_vehicle
 
 from paths import EXAMPLE

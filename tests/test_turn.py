@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses.turn import TurnOptions, run, steering_input
+from chassisfe.manoeuvres.turn import TurnOptions, run, steering_input
 from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions

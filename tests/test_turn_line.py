@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses.turn import TurnOptions, run
+from chassisfe.manoeuvres.turn import TurnOptions, run
 from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions

@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses.calibration import calibrate, parameter_value, with_parameters
-from chassisfe.analyses.correlation import compare, measured_series, synthetic_log
-from chassisfe.analyses.recreations import CorrelateOptions, run_test
-from chassisfe.analyses.signals import Series
+from chassisfe.analyses.testdata.calibration import calibrate, parameter_value, with_parameters
+from chassisfe.analyses.testdata.correlation import compare, measured_series, synthetic_log
+from chassisfe.analyses.testdata.recreations import CorrelateOptions, run_test
+from chassisfe.analyses.testdata.signals import Series
 from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.io.channel_map import load_channel_map

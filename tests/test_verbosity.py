@@ -24,7 +24,7 @@ def test_verbosity_is_chassisfe_only():
     try:
         for verbose, own in ((0, logging.WARNING), (1, logging.INFO), (2, logging.DEBUG)):
             configure_logging(verbose)
-            assert logging.getLogger("chassisfe.analyses.loads").getEffectiveLevel() == own
+            assert logging.getLogger("chassisfe.analyses.loads.study").getEffectiveLevel() == own
             for library in ("distributed", "matplotlib", "asyncio"):
                 assert logging.getLogger(library).getEffectiveLevel() == logging.WARNING
         configure_logging(quiet=True)

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.analyses.turn import TurnOptions, run
-from chassisfe.mbd.wheel_turn import wheel_events
+from chassisfe.manoeuvres.turn import TurnOptions, run
+from chassisfe.manoeuvres.wheel_turn import wheel_events
 from chassisfe.cli import app
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle

@@ -12,12 +12,12 @@ from ._lazy import lazy_names  # noqa: E402
 # Resolved on first use (PEP 562), so that ``import chassisfe`` (and the CLI, which needs only
 # the command it runs) does not import the multibody engine, xarray and matplotlib.
 _API = {
-    "BumpOptions": ("analyses.bump", "BumpOptions"),
-    "bump": ("analyses.bump", "run"),
-    "modal": ("analyses.modal", "run_free_free"),
-    "TurnOptions": ("analyses.turn", "TurnOptions"),
-    "turn": ("analyses.turn", "run"),
-    "twist": ("analyses.twist", "run"),
+    "BumpOptions": ("manoeuvres.bump", "BumpOptions"),
+    "bump": ("manoeuvres.bump", "run"),
+    "modal": ("analyses.modal.free_free", "run_free_free"),
+    "TurnOptions": ("manoeuvres.turn", "TurnOptions"),
+    "turn": ("manoeuvres.turn", "run"),
+    "twist": ("analyses.statics.twist", "run"),
     "MeshOptions": ("fe.mesh", "MeshOptions"),
     "load_vehicle": ("io.vehicle_folder", "load_vehicle"),
 }

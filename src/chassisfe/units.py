@@ -99,7 +99,7 @@ def parse_unit(spelling: str):
 
 def is_voltage_ratio(spelling: str) -> bool:
     """A bridge output in volts per volt of excitation (mV/V): dimensionless for pint, but a
-    strain gauge's reading needs the gauge factor (analyses/correlation.py)."""
+    strain gauge's reading needs the gauge factor (analyses/testdata/correlation.py)."""
     try:
         unit = parse_unit(spelling)
     except UnitError:

@@ -2,7 +2,7 @@
 """Make the SYNTHETIC twist-rig log of the fsae2012 example (no real car was measured).
 
 The example car with the tubes of line group FRONT_FLOOR at E x 0.92 (an 8 % softer floor:
-the known change) is twisted on the Table 4.1 rig (``analyses/twist.py``, rigid spider) by a
+the known change) is twisted on the Table 4.1 rig (``analyses/statics/twist.py``, rigid spider) by a
 smooth +-600 N load cycle over 8 s. Its four strain gauges (the channel map beside this
 script) and the load cell are sampled at 50 Hz with Gaussian noise (2 microstrain on each gauge,
 2 N on the load cell) and written as a MoTeC i2 CSV export whose clock starts at 3.2173 s,
@@ -45,10 +45,10 @@ def load_cycle(t):
 
 
 def make(path: Path = LOG) -> Path:
-    from chassisfe.analyses.calibration import parameter_value, with_parameters
-    from chassisfe.analyses.correlation import synthetic_log
-    from chassisfe.analyses.recreations import CorrelateOptions, run_test
-    from chassisfe.analyses.signals import Series
+    from chassisfe.analyses.testdata.calibration import parameter_value, with_parameters
+    from chassisfe.analyses.testdata.correlation import synthetic_log
+    from chassisfe.analyses.testdata.recreations import CorrelateOptions, run_test
+    from chassisfe.analyses.testdata.signals import Series
     from chassisfe.io.channel_map import load_channel_map
     from chassisfe.io.vehicle_folder import load_vehicle
     from chassisfe.report.correlation import write_motec_csv

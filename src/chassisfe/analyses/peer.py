@@ -9,7 +9,7 @@ import numpy as np
 from ..io.calculix import LoadCase, RigidBody, run_frame
 from ..model.frame import Frame
 from ..model.vehicle import Vehicle
-from .twist import station_angles
+from .statics.twist import station_angles
 
 
 def ccx_free_free(frame: Frame, n_modes: int, folder: Path, elements_per_member: int = 16,

@@ -38,8 +38,8 @@ def register(app: typer.Typer) -> None:
         Craig-Bampton modes, connector tyres; the vehicle's driver and engine aboard unless
         --no-occupants). Writes history.nc, plots like Figs. 6.4-6.11, pickup loads and
         summary.json; warns about spring stops, wheel lift, divergence."""
-        from ..analyses import bump as analysis
-        from ..analyses.bump import BumpOptions
+        from ..manoeuvres import bump as analysis
+        from ..manoeuvres.bump import BumpOptions
         from ..fe.mesh import MeshOptions
         from ..io.vehicle_folder import load_vehicle
         from ..report.datasets import save

@@ -22,7 +22,7 @@ def register(app: typer.Typer) -> None:
         with its role, the body it moves with and how it is attached (pickups.csv,
         pickups.md), and each axle's roll stiffness, closed form and FE on a rigid chassis
         (roll_stiffness.csv, roll_stiffness.md)."""
-        from ..analyses import roll_stiffness
+        from ..analyses.statics import roll_stiffness
         from ..io.plausible import size_line
         from ..io.vehicle_folder import load_vehicle
         from ..report.check import write_check, write_roll_stiffness

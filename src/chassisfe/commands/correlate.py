@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from ..analyses.calibration_parameters import PARAMETERS, PRELOAD, TUBE, check_name
+from ..analyses.testdata.calibration_parameters import PARAMETERS, PRELOAD, TUBE, check_name
 from ..errors import InputError
 from ..io.outdir import check_target, staged_output
 from ._common import command_line, console, step, user_errors
@@ -44,9 +44,9 @@ def correlate(
     calibrate those parameters by least squares with 95 % intervals. Writes metrics.csv (in
     microstrain, mm, deg/s, g, km/h under the map's channel names), overlay plots,
     history.nc, summary.json and report.html."""
-    from ..analyses.calibration import calibrate, parameter_value
-    from ..analyses.correlation import compare, measured_series
-    from ..analyses.recreations import CorrelateOptions, logged_speed, run_test
+    from ..analyses.testdata.calibration import calibrate, parameter_value
+    from ..analyses.testdata.correlation import compare, measured_series
+    from ..analyses.testdata.recreations import CorrelateOptions, logged_speed, run_test
     from ..fe.mesh import MeshOptions
     from ..io.channel_map import load_channel_map
     from ..io.logger_csv import read_log

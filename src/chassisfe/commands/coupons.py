@@ -23,7 +23,7 @@ def coupons(
     and strengths from the peak loads, with mean, std and CV over the specimens (none for
     one specimen). Writes material.yaml (the card), specimens.csv, summary.json and the
     stress-strain curves with the fitted chord lines (coupons_<test>.png)."""
-    from ..analyses.coupons import reduce_coupons
+    from ..analyses.testdata.coupons import reduce_coupons
     from ..io.coupon_file import load_coupons
     from ..report.coupon_plots import plot_coupons
     from ..report.material_card import write_card, write_specimen_table

@@ -1,5 +1,5 @@
 """``chassisfe braking``, ``launch``, ``skidpad`` and ``turn-braking``: the critical manoeuvres
-on the slip tyre (``analyses/critical.py``). Each writes history.nc, summary.json and the
+on the slip tyre (``manoeuvres/critical.py``). Each writes history.nc, summary.json and the
 plots of ``report/critical_plots.py``; the single-wheel bump is ``chassisfe bump --corner``."""
 
 from __future__ import annotations
@@ -40,9 +40,9 @@ def _mesh(order: int, elements: int) -> MeshOptions:
 
 def _execute(example: Path, variant: str, no_occupants: bool, out: Path, make_options,
              prefix: str, headline) -> None:
-    """Check the folder, the options (``make_options(analyses.critical)``), read the
+    """Check the folder, the options (``make_options(manoeuvres.critical)``), read the
     vehicle, run, write, report (exit codes of ``_common.exit_code``)."""
-    from ..analyses import critical as analysis
+    from ..manoeuvres import critical as analysis
     from ..io.vehicle_folder import load_vehicle
     from ..report.critical_plots import plot_critical
     from ..report.datasets import save

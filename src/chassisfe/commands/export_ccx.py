@@ -31,7 +31,7 @@ def register(app: typer.Typer) -> None:
         elements: int = typer.Option(16, help="B32R elements per member"),
     ):
         """Write CalculiX decks (B32R, SECTION=PIPE): modal.inp, and twist.inp for a vehicle."""
-        from ..analyses.twist import DEFAULT_LOADS
+        from ..analyses.statics.twist import DEFAULT_LOADS
         from ..assembly.chassis import check_connected
         from ..fe.mesh import MeshOptions, frame_model
         from ..io.calculix import LoadCase, RigidBody, write_deck

@@ -33,8 +33,8 @@ def _steering(suspension: Suspension, rack_mm: float | None, points: int):
     'not important for models', 3.4.4)."""
     import numpy as np
 
-    from ..analyses.kinematics import LinkageLockError
-    from ..analyses.steering import rack_range, steering_calibration
+    from ..kinematics.corner import LinkageLockError
+    from ..kinematics.steering import rack_range, steering_calibration
 
     pair = _front_pair(suspension)
     if pair is None or suspension.rack is None:
@@ -70,7 +70,7 @@ def register(app: typer.Typer) -> None:
         caster) and the front steering calibration with Ackermann: CSV and PNG."""
         import numpy as np
 
-        from ..analyses.kinematics import sweep_corner
+        from ..kinematics.corner import sweep_corner
         from ..io.vehicle_folder import load_vehicle
         from ..report.kinematics import write_kinematics
 

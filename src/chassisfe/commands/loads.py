@@ -20,7 +20,7 @@ if TYPE_CHECKING:
 #: the multibody chassis's options (``MeshOptions`` and ``ModelOptions`` fields)
 MBD_OPTION_NAMES = {"order": "--mbd-order", "elements_per_member": "--mbd-elements",
                     "n_modes": "--modes"}
-#: ``--manoeuvres``'s help: the names of the registry (analyses/registry.py; not imported
+#: ``--manoeuvres``'s help: the names of the registry (manoeuvres/registry.py; not imported
 #: for the help, the registry imports every manoeuvre; tests/test_startup.py checks the list)
 MANOEUVRE_NAMES = "bump, turn, braking, launch, skidpad, turn-braking"
 
@@ -66,8 +66,8 @@ def _once(pairs, option: str) -> dict:
 
 def parse_sweep(text: str) -> tuple[str, list]:
     """``field=v1,v2,...`` or ``manoeuvre.field=...`` (the options dataclass's field, SI:
-    ``speed=8,11,14``, ``bump.height=0.02,0.03``; analyses/registry.py)."""
-    from ..analyses.loads import parse_value
+    ``speed=8,11,14``, ``bump.height=0.02,0.03``; manoeuvres/registry.py)."""
+    from ..analyses.loads.study import parse_value
 
     key, sep, values = text.partition("=")
     if not sep or not key.strip() or not values.strip():
@@ -76,7 +76,7 @@ def parse_sweep(text: str) -> tuple[str, list]:
 
 
 def parse_set(text: str) -> tuple[str, object]:
-    from ..analyses.loads import parse_value
+    from ..analyses.loads.study import parse_value
 
     key, sep, value = text.partition("=")
     if not sep or not key.strip() or not value.strip():
@@ -122,10 +122,10 @@ def register(app: typer.Typer) -> None:
         suspension (weight transfer from its own static equilibrium), the loads on every
         chassis node, the envelope per pickup and the ranking by strain energy. Writes
         loadcases.yaml (the input of the strength and optimisation studies)."""
-        from ..analyses import loads as loads_analysis
-        from ..analyses.loads import check_tasks, make_tasks, model_overrides
-        from ..analyses.manoeuvre import MAX_MODES
-        from ..analyses.quasi_static import STEERING
+        from ..analyses.loads import study as loads_analysis
+        from ..analyses.loads.study import check_tasks, make_tasks, model_overrides
+        from ..manoeuvres.simulate import MAX_MODES
+        from ..analyses.loads.quasi_static import STEERING
         from ..fe.mesh import MeshOptions
         from ..io.vehicle_folder import load_vehicle
         from ..model.loadcases import STANDARD_STATES
@@ -141,7 +141,7 @@ def register(app: typer.Typer) -> None:
             with option_errors():
                 mesh = MeshOptions(order=order, elements_per_member=elements)
             # every manoeuvre option, --workers and --scheduler before anything is read or
-            # built (analyses/registry.py, analyses/cluster.py)
+            # built (manoeuvres/registry.py, analyses/cluster.py)
             with option_errors(MBD_OPTION_NAMES):
                 mbd_mesh = MeshOptions(order=mbd_order, elements_per_member=mbd_elements)
             bounded(modes, "--modes", 1, MAX_MODES)

@@ -20,7 +20,7 @@ if TYPE_CHECKING:
 
 def _suspension_modal(vehicle, modes: int, mesh: MeshOptions, out: Path,
                       occupants: bool = True) -> None:
-    from ..analyses import suspension_modal
+    from ..analyses.modal import on_suspension as suspension_modal
     from ..report.interactive import build_report
     from ..report.modal import write_suspension_modal
 
@@ -70,7 +70,7 @@ def register(app: typer.Typer) -> None:
         --with-suspension the modes of the chassis on its suspension (heave, pitch, roll and
         the interaction modes) with the vehicle's driver and engine unless --no-occupants;
         CSV, Markdown, NetCDF, VTK and PNG."""
-        from ..analyses.modal import run_free_free
+        from ..analyses.modal.free_free import run_free_free
         from ..fe.mesh import MeshOptions
         from ..report.interactive import build_report
         from ..report.modal import write_modal

@@ -52,8 +52,9 @@ def register(app: typer.Typer) -> None:
         sensitivities, a discrete repair to the catalogue, whole plies and the layup rules,
         the NSGA-II front of mass against twist stiffness; writes the optimised car as the
         variant ``optimised`` of OUT/vehicle."""
-        from ..analyses import chassis_loads, esl, optimise, quasi_static
-        from ..analyses.loads import check_tasks, make_tasks, model_overrides
+        from ..analyses.loads import chassis_loads, quasi_static
+        from ..analyses.design import esl, optimise
+        from ..analyses.loads.study import check_tasks, make_tasks, model_overrides
         from ..fe.mesh import MeshOptions
         from ..io.design_file import load_design
         from ..io.loadcases_file import load_loadcases

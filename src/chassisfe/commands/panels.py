@@ -1,5 +1,5 @@
 """``chassisfe panel-study``: natural frequencies of a floor-like sandwich panel against its
-layup and its core thickness (thesis 2.2, Figs. 2.2 and 2.3; analyses/panel_study.py).
+layup and its core thickness (thesis 2.2, Figs. 2.2 and 2.3; analyses/modal/panel_study.py).
 
 Writes ``panel_layups.csv`` / ``.png`` (Fig. 2.2), ``panel_cores.csv`` / ``.png``
 (Fig. 2.3) and ``summary.json`` (report/panels.py). Reported units: mm, kg/m^2, Hz.
@@ -11,7 +11,7 @@ from pathlib import Path
 
 import typer
 
-from ..analyses.panel_options import DEFAULT_CORES_MM, DEFAULT_LAYUPS, EDGES, PlateOptions
+from ..analyses.modal.panel_options import DEFAULT_CORES_MM, DEFAULT_LAYUPS, EDGES, PlateOptions
 from ..errors import InputError
 from ..io.outdir import staged_output
 from ..model.layup import DEFAULT_CORE_MATERIAL, DEFAULT_PLY_MATERIAL, DEFAULT_PLY_THICKNESS
@@ -51,7 +51,7 @@ def panel_study(
     """Thesis Figs. 2.2-2.3: panel frequencies for several layups and core thicknesses."""
     import numpy as np
 
-    from ..analyses.panel_study import run_cores, run_layups
+    from ..analyses.modal.panel_study import run_cores, run_layups
     from ..report.panels import write_cores, write_layups
     from ..report.summary import write_json
 

@@ -47,7 +47,9 @@ def register(app: typer.Typer) -> None:
         interlaminar shear, core flatwise compression and (--panel-buckling) plate
         buckling, under every load case solved by inertia relief; reserve factors per
         member and panel, the worst first."""
-        from ..analyses import chassis_loads, quasi_static, strength, twist
+        from ..analyses.loads import chassis_loads, quasi_static
+        from ..analyses.strength import study as strength
+        from ..analyses.statics import twist
         from ..fe.failure import CRITERIA
         from ..fe.mesh import MeshOptions
         from ..io.loadcases_file import load_loadcases

@@ -48,9 +48,9 @@ def register(app: typer.Typer) -> None:
     ):
         """Twist distribution and free-free modes of every variant (of a vehicle folder, or of
         a bare frame: base and rigid); report.html, tables."""
-        from ..analyses import suspension_modal
-        from ..analyses import twist as twist_analysis
-        from ..analyses.modal import run_free_free
+        from ..analyses.modal import on_suspension as suspension_modal
+        from ..analyses.statics import twist as twist_analysis
+        from ..analyses.modal.free_free import run_free_free
         from ..fe.classify import FREE_FREE_KINDS
         from ..fe.mesh import MeshOptions
         from ..report.interactive import build_report

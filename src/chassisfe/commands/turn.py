@@ -47,7 +47,8 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def turn(
         example: Path = typer.Argument(..., help="vehicle folder (vehicle.yaml, suspension.yaml)"),
-        # the tyre registry's names (mbd/tyres.py TYRES; tests/test_startup.py checks them)
+        # the tyre registry's names (manoeuvres/tyres/models.py TYRES; tests/test_startup.py checks
+        # them)
         tyre: str = typer.Option("connector", help="tyre model: connector (6.2.1), rolling "
                                  "(rigid disc with friction, 6.2.2) or slip (Magic Formula, "
                                  "force-driven, 7.2.1)"),
@@ -84,7 +85,7 @@ def register(app: typer.Typer) -> None:
         spin at omega = v / r (Eq. 6.10) through the same equations; on slip tyres a rear-wheel
         speed controller drives and the tyre forces steer. Writes history.nc, turn_*.png and
         summary.json."""
-        from ..analyses import turn as analysis
+        from ..manoeuvres import turn as analysis
         from ..fe.mesh import MeshOptions
         from ..io.vehicle_folder import load_vehicle
         from ..report.datasets import save

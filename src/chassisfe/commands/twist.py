@@ -60,7 +60,7 @@ def register(app: typer.Typer) -> None:
     ):
         """Static twist distribution along the chassis (Table 4.1 loads and supports), of a
         vehicle folder or a bare frame (--nodes/--lines or --abaqus)."""
-        from ..analyses import twist as twist_analysis
+        from ..analyses.statics import twist as twist_analysis
         from ..fe.mesh import MeshOptions
         from ..report.interactive import build_report
         from ..report.twist import write_twist

@@ -1,5 +1,5 @@
 """exudyn's joint reactions as the loads they put on their two markers: the one place that
-knows the sign and frame conventions of the outputs the recorder reads (``mbd/history.py``).
+knows the sign and frame conventions of the outputs the recorder reads (``manoeuvres/history.py``).
 
 Measured on standalone models with a known answer (a body on one joint under gravity,
 tests/test_joint_loads.py) and read from the constraint equations of exudyn 1.13.6's

@@ -29,7 +29,7 @@ DISPLAY = {"spring_dl": ("mm", 1e3), "rack_travel": ("mm", 1e3), "wheel_speed": 
            "twist_load": ("N", 1.0)}
 #: quantities a fit and the alignment use by default (the others are inputs or steady)
 DYNAMIC = ("spring_dl", "acceleration", "angular_rate", "strain")
-#: the tests a log can record and the correlation recreates (analyses/recreations.py)
+#: the tests a log can record and the correlation recreates (analyses/testdata/recreations.py)
 TEST_KINDS = ("bump", "twist", "turn", "skidpad", "launch", "settle")
 #: strain gauge directions: along the tube, at +-45 deg to it, and a +-45 pair read as shear
 DIRECTIONS = ("axial", "+45", "-45", "torsion")
@@ -73,7 +73,8 @@ class ChannelSpec:
     frame) for the IMU; ``member`` (node a, node b), ``position`` (0..1 from a), ``angle_deg``
     round the tube (from e2 towards e3) or ``facing`` (a global direction the gauge's
     surface faces), ``direction`` (axial, +45, -45 or torsion: the shear strain of a +-45
-    pair) and ``gauge_factor`` for a strain gauge (``analyses/strain_gauges.py``). The logged
+    pair) and ``gauge_factor`` for a strain gauge (``analyses/testdata/strain_gauges.py``). The
+    logged
     values are converted to SI, then ``value = sign * (scale * x + offset)``; ``units``
     overrides the file's (a plain CSV without units). ``fit``: the channel enters the
     alignment and the calibration; ``weight`` its weight there. ``tolerance``: the pass/fail
@@ -114,8 +115,8 @@ class TestSpec:
     """The test the log records, to recreate it: ``kind`` (:data:`TEST_KINDS`), the bump's
     ``height`` and ``length`` (m), the bumped ``corners`` (None: all), and the compared
     window length ``after`` (s after the rear wheels land); the twist rig's ``support``
-    (spider: rigid suspension, or connectors: the suspension, as ``analyses/twist.py``); the
-    recreated turn's ``tyre`` (``mbd/tyres.py``)."""
+    (spider: rigid suspension, or connectors: the suspension, as ``analyses/statics/twist.py``); the
+    recreated turn's ``tyre`` (``manoeuvres/tyres/models.py``)."""
 
     kind: str = "bump"
     height: float = 0.0254

@@ -176,7 +176,8 @@ ROLL_FIELDS = ("axle", "track_m", "springs_nm_per_deg", "bar_nm_per_deg",
 
 def write_roll_stiffness(folder: Path, rolls: dict) -> list[dict]:
     """roll_stiffness.csv and .md: each axle's roll stiffness, closed form (springs, bar, heave
-    spring) and FE on a rigid chassis with and without the bar (analyses/roll_stiffness.py)."""
+    spring) and FE on a rigid chassis with and without the bar
+    (analyses/statics/roll_stiffness.py)."""
     deg = np.pi / 180.0
     rows = []
     for name, r in rolls.items():

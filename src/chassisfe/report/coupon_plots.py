@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analyses.coupons import (CHORD_D3039, CHORD_D3518, CouponResult, _at, _to_peak,
-                                shear_curve)
+from ..analyses.testdata.coupons import (CHORD_D3039, CHORD_D3518, CouponResult, _at, _to_peak,
+                                         shear_curve)
 from .mpl import plt
 
 TITLES = {"tension_0": "0 deg tension (ASTM D3039): E1, nu12, Xt",

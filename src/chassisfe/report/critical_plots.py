@@ -1,6 +1,6 @@
 """Plots of a critical manoeuvre (braking, launch, skidpad, braking in a turn; matplotlib):
 the chassis's speed and accelerations with the phase marks, and per wheel the tyre load, the
-tyre forces and the slips. From the Dataset of ``analyses/critical.py``; nothing computed here
+tyre forces and the slips. From the Dataset of ``manoeuvres/critical.py``; nothing computed here
 beyond unit conversions."""
 
 from __future__ import annotations

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analyses.kinematics import KinematicsTable
-from ..analyses.steering import SteeringTable
+from ..kinematics.corner import KinematicsTable
+from ..kinematics.steering import SteeringTable
 from .mpl import plt
 from .summary import write_json
 from .tables import write_csv

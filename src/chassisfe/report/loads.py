@@ -2,7 +2,7 @@
 ``envelope.csv`` and ``envelope.md`` (per loaded chassis node and force component, the largest
 and smallest value over the cases, which case, manoeuvre and time, N), ``ranking.csv`` (the
 cases by chassis strain energy, J, with manoeuvre, time and what made the instant critical),
-``ffrf_check.csv`` (per distilled instant: the FFRF-vs-static check, analyses/distill.py),
+``ffrf_check.csv`` (per distilled instant: the FFRF-vs-static check, analyses/loads/distill.py),
 ``wheel_loads.csv`` (the quasi-static tyre forces, N, and aligning moments, N m),
 ``envelope.png`` (the force range per
 node) and ``summary.json``."""

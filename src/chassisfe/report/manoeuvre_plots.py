@@ -1,5 +1,5 @@
 """Plots of a bump run like the thesis's Figs. 6.4-6.11 (matplotlib, Agg), from the Dataset of
-``analyses/bump.py``. Lengths in mm, forces in N, time in s as in the thesis."""
+``manoeuvres/bump.py``. Lengths in mm, forces in N, time in s as in the thesis."""
 
 from __future__ import annotations
 

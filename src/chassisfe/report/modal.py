@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analyses.modal import ModalStudy
+from ..analyses.modal.free_free import ModalStudy
 from ..fe.classify import FREE_FREE_KINDS, SUSPENSION_KINDS
 from . import plots
 from .datasets import modal_dataset, save

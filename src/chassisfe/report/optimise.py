@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..analyses.optimise import panel_layups, resize_entries
+from ..analyses.design.optimise import panel_layups, resize_entries
 from ..units import INCH
 from .mpl import plt
 from .summary import write_json

@@ -1,5 +1,5 @@
 """Writers of ``chassisfe panel-study`` (thesis 2.2, Figs. 2.2 and 2.3;
-analyses/panel_study.py).
+analyses/modal/panel_study.py).
 
 ``panel_layups.csv`` / ``.png``: each layup's thickness (mm), areal mass (kg/m^2) and
 natural frequencies (Hz), grouped horizontal bars (Fig. 2.2); ``panel_cores.csv`` / ``.png``:
@@ -15,7 +15,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ..analyses.panel_study import CoreStudy, LayupStudy, PlateOptions
+from ..analyses.modal.panel_study import CoreStudy, LayupStudy, PlateOptions
 from .tables import write_csv
 
 MM = 1e-3

@@ -1,5 +1,5 @@
 """The outputs of ``chassisfe strength``: ``strength.csv`` (every member and load case, the
-columns of analyses/strength_rows.py: reserve factor, mode, utilisations, and what redoes it
+columns of analyses/strength/rows.py: reserve factor, mode, utilisations, and what redoes it
 by hand: for a tube the section forces at the governing station, the stress components, von
 Mises and the allowable used, the buckling inputs; for a panel its worst element, the worst
 ply's stresses, the ply strengths and the criterion's terms), ``strength.md`` (the 20 lowest
@@ -23,7 +23,7 @@ from matplotlib import colormaps
 from matplotlib.colors import Normalize
 from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
-from ..analyses.strength_rows import stiffness_line
+from ..analyses.strength.rows import stiffness_line
 from .mpl import plt
 from .summary import write_json
 from .tables import markdown, write_csv

@@ -1,6 +1,6 @@
 """Plots of a turn (matplotlib): the top view of the paths, roll/pitch, springs, the chassis's
 speed, yaw rate and lateral acceleration, the pickup loads, and per wheel the tyre forces and
-slips (turns on wheels). From the Dataset of ``analyses/turn.py``."""
+slips (turns on wheels). From the Dataset of ``manoeuvres/turn.py``."""
 
 from __future__ import annotations
 
