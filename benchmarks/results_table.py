@@ -30,6 +30,25 @@ def modal(r):
             f"{x['elements_per_member']}, {x['max_error'] * 100:.2f} %)")
 
 
+def opensees(r):
+    c, o, e = r["chassisfe"], r["opensees"], r.get("opensees_equal_accuracy")
+    d = r["frequency_difference"]
+    out = (f"modal {c['modal_best_s']:.3f} s vs {o['modal_best_s']:.3f} s: OpenSees / chassisfe "
+           f"**{r['ratio_opensees_over_chassisfe_modal']:.2f}x** (same {r['mesh']['dof']} "
+           f"DOF; {c['max_error'] * 100:.2f} % / {o['max_error'] * 100:.3f} % from converged; "
+           f"frequencies {d[0] * 100:+.2f} to {d[1] * 100:+.2f} %)")
+    if e:
+        out += (f"; OpenSees at equal accuracy (2-node x {e['elements_per_member']}, "
+                f"{e['max_error'] * 100:.2f} %) {e['modal_best_s']:.3f} s: "
+                f"{r['ratio_opensees_over_chassisfe_modal_equal_accuracy']:.2f}x; chassisfe's "
+                f"2-node element there {e['chassisfe_best_s']:.3f} s: "
+                f"{r['ratio_opensees_over_chassisfe_modal_same_2node_mesh']:.2f}x")
+    return out + (f"; twist {c['twist_best_s']:.3f} s vs {o['twist_best_s']:.3f} s: "
+                  f"**{r['ratio_opensees_over_chassisfe_twist']:.2f}x** (stiffness "
+                  f"{c['twist_stiffness_nm_per_deg']:.1f} N m/deg, "
+                  f"{r['twist_stiffness_difference'] * 100:+.5f} %)")
+
+
 def build(r):
     t = r["times_s"]
     how = "reduction built" if r.get("reduction_built") else "cache hit"
@@ -136,6 +155,9 @@ SPECS = {
     "modal_vs_calculix_equal_accuracy": ("`modal_vs_calculix.py --equal-accuracy`", "the "
                                          "same, chassisfe at its coarsest 1 % mesh",
                                          "CalculiX B32R at its 1 % mesh", modal),
+    "modal_vs_opensees": ("`modal_vs_opensees.py --ccx`", "free-free modes, 20, and the "
+                          "Table 4.1 spider twist, 12 loads, at the CLI's mesh",
+                          "OpenSeesPy ElasticTimoshenkoBeam on the same nodes", opensees),
     "build_speed_blas": ("`build_speed.py --blas`", "the model build's pieces; dense "
                          "Cholesky on 1 and 2 BLAS threads", "2 BLAS threads", build),
     "build_speed": ("`build_speed.py`", "the model build's pieces", "-", build),
