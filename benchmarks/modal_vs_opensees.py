@@ -73,8 +73,8 @@ def main(argv: list[str] | None = None) -> None:
     args = ap.parse_args(argv)
     path = json_path(args, "modal_vs_opensees")
 
-    from chassisfe.analyses import twist
-    from chassisfe.analyses.modal import run_free_free
+    from chassisfe.analyses.statics import twist
+    from chassisfe.analyses.modal.free_free import run_free_free
     from chassisfe.analyses.opensees_peer import ops_free_free, ops_twist
     from chassisfe.assembly.chassis import build_chassis
     from chassisfe.fe.mesh import MeshOptions

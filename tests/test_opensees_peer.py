@@ -23,8 +23,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from chassisfe.analyses import twist
-from chassisfe.analyses.modal import run_free_free
+from chassisfe.analyses.statics import twist
+from chassisfe.analyses.modal.free_free import run_free_free
 from chassisfe.analyses.opensees_peer import ops_free_free, ops_twist, twist_stiffness
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle

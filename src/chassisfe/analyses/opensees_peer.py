@@ -38,7 +38,7 @@ from ..fe.model import FEModel
 from ..model.frame import Frame
 from ..model.vehicle import Vehicle
 from ..assembly.chassis import build_chassis
-from .twist import DEFAULT_LOADS, station_angles
+from .statics.twist import DEFAULT_LOADS, station_angles
 
 CORNERS = ("LF", "RF", "LR", "RR")
 #: the spiders' penalty factor (N/m, N m/rad). OpenSees's Transformation handler refuses the
