@@ -33,7 +33,8 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 
 
 def child(aligning_moment: bool, radius: float | None = None, coarse: bool = False) -> None:
-    from chassisfe.manoeuvres import critical
+    from chassisfe.manoeuvres.simulate import simulate
+    from chassisfe.manoeuvres.skidpad import SkidpadOptions
     from chassisfe.analyses.loads import quasi_static
     from chassisfe.fe.mesh import MeshOptions
     from chassisfe.io.vehicle_folder import load_vehicle
@@ -50,8 +51,8 @@ def child(aligning_moment: bool, radius: float | None = None, coarse: bool = Fal
     model = (dict(n_modes=10, mesh=MeshOptions(order=1, elements_per_member=2)) if coarse
              else dict(n_modes=20, mesh=MeshOptions(order=2, elements_per_member=4)))   # CLI
     vehicle = load_vehicle(EXAMPLE)
-    options = critical.SkidpadOptions(**model, **({} if radius is None else {"radius": radius}))
-    ds = critical.run(vehicle, options).dataset
+    options = SkidpadOptions(**model, **({} if radius is None else {"radius": radius}))
+    ds = simulate(vehicle, options).dataset
     t = ds["time"].values
     w = t > t[-1] - 0.5                                  # the steady last 0.5 s
     state = AccelerationState("skidpad", ax=float(ds["accel_long"].values[w].mean()),

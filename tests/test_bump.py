@@ -20,7 +20,7 @@ from chassisfe.cli import app
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle
 from chassisfe.manoeuvres import bump as bump_module
-from chassisfe.manoeuvres.bump import BumpManoeuvre, cam_bump
+from chassisfe.manoeuvres.bump import cam_bump
 from chassisfe.manoeuvres.runner import run_manoeuvre
 from chassisfe.mbd.vehicle import MBDOptions, build_vehicle_mbd
 from chassisfe.model.connectors import ConnectorBehaviour
@@ -58,7 +58,7 @@ def test_cam_profile_is_eq_6_1():
 
 
 def test_time_steps_follow_the_physics():
-    m = BumpManoeuvre()
+    m = BumpOptions()
     p = m.steps
     phases = m.schedule(wheelbase=1.6002)
     by = {ph.name: ph for ph in phases}
@@ -74,7 +74,7 @@ def test_time_steps_follow_the_physics():
     total = sum(ph.n_steps for ph in phases)
     assert total < 1200
     # at a speed where the rear bump falls into the front ring-down the finer step wins
-    fast = BumpManoeuvre(speed=25.0).schedule(1.6002)
+    fast = BumpOptions(speed=25.0).schedule(1.6002)
     rear = next(ph for ph in fast if ph.name == "rear bump")
     assert rear.step == pytest.approx(0.1016 / 25.0 / 100)
 
@@ -174,7 +174,7 @@ def test_no_pitch_from_the_slow_ramp(vehicle):
     accelerating and cruising is a hundredth of a degree (thesis Fig. 6.6: no apparent change
     in spring displacement)."""
     vm = build_vehicle_mbd(vehicle, MBDOptions(mesh=COARSE))
-    man = BumpManoeuvre(speed=2.2352, ramp_time=1.0, hold_time=0.8, bump=False)
+    man = BumpOptions(speed=2.2352, ramp_time=1.0, hold_time=0.8, bump=False)
     r = run_manoeuvre(vm, man)
     ds = r.dataset
     t = ds["time"].values
@@ -196,7 +196,7 @@ def test_a_manoeuvre_past_the_spring_stops_is_reported(vehicle):
     susp = replace(susp, axles=tight)
     fe = build_vehicle_model(vehicle, susp, mesh=COARSE)
     vm = build_vehicle_mbd(fe, MBDOptions(mesh=COARSE))
-    man = BumpManoeuvre(ramp_time=1.0, hold_time=0.1, pad=0.02, after=0.0)
+    man = BumpOptions(ramp_time=1.0, hold_time=0.1, pad=0.02, after=0.0)
     r = run_manoeuvre(vm, man)
     stops = [e for e in r.events if e.kind == "spring_stop"]
     assert stops, [e.as_dict() for e in r.events]
@@ -210,7 +210,7 @@ def test_a_manoeuvre_past_the_spring_stops_is_reported(vehicle):
 
 def test_a_diverging_solve_stops_with_time_and_step(vehicle, monkeypatch):
     real = bump_module.cam_bump
-    man = BumpManoeuvre(ramp_time=0.3, hold_time=0.1, pad=0.02, after=0.05)
+    man = BumpOptions(ramp_time=0.3, hold_time=0.1, pad=0.02, after=0.05)
     t_bad = man.bump_start() + 0.3 * man.bump_duration
 
     def broken(t, h, d):                      # bad input: the ground profile turns into NaN

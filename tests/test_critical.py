@@ -16,7 +16,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from chassisfe.manoeuvres import critical
+from chassisfe.manoeuvres.braking import BrakingOptions
+from chassisfe.manoeuvres.launch import LaunchOptions
+from chassisfe.manoeuvres.skidpad import BrakingInTurnOptions, SkidpadOptions
+from chassisfe.manoeuvres.simulate import simulate
 from chassisfe.analyses.loads import quasi_static
 from chassisfe.cli import app
 from chassisfe.errors import InputError
@@ -49,7 +52,7 @@ def _window(ds, mask):
 # --- straight-line braking ----------------------------------------------------------------
 @pytest.fixture(scope="module")
 def braking(vehicle):
-    return critical.run(vehicle, critical.BrakingOptions(speed=10.0, decel=G, bias=0.6,
+    return simulate(vehicle, BrakingOptions(speed=10.0, decel=G, bias=0.6,
                                                          **COARSE))
 
 
@@ -113,7 +116,7 @@ def test_braking_torque_split_and_friction_limit(braking):
 # --- launch ---------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def launch(vehicle):
-    return critical.run(vehicle, critical.LaunchOptions(speed=3.0, launch_time=1.2, **COARSE))
+    return simulate(vehicle, LaunchOptions(speed=3.0, launch_time=1.2, **COARSE))
 
 
 def test_launch_at_the_rear_traction_limit(launch):
@@ -145,7 +148,7 @@ def test_launch_at_the_rear_traction_limit(launch):
 # --- skidpad --------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def skidpad(vehicle):
-    return critical.run(vehicle, critical.SkidpadOptions(**COARSE))
+    return simulate(vehicle, SkidpadOptions(**COARSE))
 
 
 def test_skidpad_holds_the_radius_near_the_tyres_limit(skidpad):
@@ -172,16 +175,16 @@ def test_skidpad_holds_the_radius_near_the_tyres_limit(skidpad):
 # --- options and the command line -----------------------------------------------------------
 def test_bad_options_name_the_field():
     with pytest.raises(InputError) as exc:
-        critical.BrakingOptions(bias=1.5)
+        BrakingOptions(bias=1.5)
     assert exc.value.field == "bias"
     with pytest.raises(InputError) as exc:
-        critical.BrakingOptions(speed=10.0, end_speed=0.5)
+        BrakingOptions(speed=10.0, end_speed=0.5)
     assert exc.value.field == "end_speed"
     with pytest.raises(InputError) as exc:
-        critical.SkidpadOptions(angle=math.radians(85.0))
+        SkidpadOptions(angle=math.radians(85.0))
     assert exc.value.field == "angle"
     with pytest.raises(InputError) as exc:      # a share of the tyres' peak
-        critical.SkidpadOptions(margin=7.0)
+        SkidpadOptions(margin=7.0)
     assert exc.value.field == "margin"
     r = CliRunner().invoke(app, ["braking", str(EXAMPLE), "--bias", "2", "--out",
                                  "/tmp/never-written"])
@@ -203,7 +206,7 @@ def test_cli_braking_writes_history_summary_and_plots(tmp_path):
 
 # --- braking in a turn ----------------------------------------------------------------------
 def test_braking_in_a_turn_reports_combined_slip(vehicle):
-    r = critical.run(vehicle, critical.BrakingInTurnOptions(**COARSE))
+    r = simulate(vehicle, BrakingInTurnOptions(**COARSE))
     assert r.completed, r.events
     s = r.summary()
     assert s["braking_deceleration_m_per_s2"] == pytest.approx(0.5 * G, rel=0.05)
@@ -244,7 +247,7 @@ def _front_share(fz):
 @pytest.fixture(scope="module")
 def wide_skidpad(vehicle):
     """The skidpad on R = 20 m: the same lateral acceleration, under half the steer."""
-    return critical.run(vehicle, critical.SkidpadOptions(radius=20.0, **COARSE))
+    return simulate(vehicle, SkidpadOptions(radius=20.0, **COARSE))
 
 
 def test_skidpad_against_quasi_static_differs_by_the_steer_angle(vehicle, skidpad,

@@ -197,9 +197,10 @@ def test_the_drive_torque_on_the_frame_is_in_the_slip_tyre_cases(vehicle):
     the chassis (1001 N m of moment left in the ramp without it, 0.28 of the largest pickup
     load times the chassis's size) and the FFRF body's dynamic part at the ramp's instant is
     small (measured 0.4-2.8 %)."""
-    from chassisfe.manoeuvres import critical
+    from chassisfe.manoeuvres import braking
+    from chassisfe.manoeuvres.simulate import simulate
 
-    r = critical.run(vehicle, critical.BrakingOptions(
+    r = simulate(vehicle, braking.BrakingOptions(
         speed=5.0, ramp_time=0.8, hold_time=0.1, end_speed=3.0, n_modes=10, mesh=COARSE))
     assert r.completed
     m, ds = r.record.manoeuvre, r.dataset

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from chassisfe.manoeuvres.simulate import ModelOptions, simulate
+from chassisfe.manoeuvres.simulate import simulate
 from chassisfe.manoeuvres.turn import TurnOptions
 from chassisfe.errors import InputError, UserFunctionError
 from chassisfe.fe.mesh import MeshOptions
@@ -24,7 +24,7 @@ from chassisfe.manoeuvres.tyres.models import TYRES
 from chassisfe.model.tyre import PACEJKA_205_60R15
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "fsae2012"
-COARSE = ModelOptions(n_modes=10, mesh=MeshOptions(order=1, elements_per_member=2))
+COARSE = dict(n_modes=10, mesh=MeshOptions(order=1, elements_per_member=2))
 
 
 @pytest.fixture(scope="module")
@@ -35,8 +35,8 @@ def vehicle():
 @pytest.mark.slow
 def test_speed_step_on_the_one_runner(vehicle):
     pytest.importorskip("exudyn")
-    m = speed_step.SpeedStep(speed=3.0, ramp_time=0.5, hold_time=0.2)
-    r = simulate(vehicle, m, COARSE)
+    m = speed_step.SpeedStep(speed=3.0, ramp_time=0.5, hold_time=0.2, **COARSE)
+    r = simulate(vehicle, m)
     s = r.summary()
     assert s["completed"] and s["manoeuvre"] == "speed step"
     assert [p["phase"] for p in s["phases"]] == ["ramp", "hold"]
@@ -61,8 +61,8 @@ def test_an_exception_in_a_user_function_is_that_error_not_divergence(vehicle, m
         return x
     monkeypatch.setattr(speed_step, "speed_ramp", broken_ramp)
     with pytest.raises(UserFunctionError) as info:
-        simulate(vehicle, speed_step.SpeedStep(speed=3.0, ramp_time=0.5, hold_time=0.1),
-                 COARSE)
+        simulate(vehicle, speed_step.SpeedStep(speed=3.0, ramp_time=0.5, hold_time=0.1,
+                                               **COARSE))
     text = str(info.value)
     assert "ZeroDivisionError" in text and "a bad drive profile" in text and "\n" not in text
 

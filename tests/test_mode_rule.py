@@ -38,7 +38,7 @@ def test_cutoff_keeps_the_modes_below_it(condensed):
 
 
 def test_cutoff_from_the_smallest_step():
-    bump = BumpOptions().manoeuvre()
+    bump = BumpOptions()
     h = smallest_step(bump)
     assert h == pytest.approx(0.1016 / 11.176 / 100)
     assert mode_cutoff_hz(h) == pytest.approx(1 / (STEPS_PER_PERIOD * h))

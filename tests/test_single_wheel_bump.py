@@ -16,7 +16,6 @@ from chassisfe.cli import app
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle
-from chassisfe.manoeuvres.bump import BumpManoeuvre
 
 pytest.importorskip("exudyn")
 
@@ -77,10 +76,10 @@ def test_left_and_right_single_wheel_bumps_mirror(lf, rf):
 
 
 def test_single_wheel_schedule_and_bad_corners(vehicle):
-    m = BumpManoeuvre(corners=("LR",))
+    m = BumpOptions(corners=("LR",))
     names = [ph.name for ph in m.schedule(1.6002, ("rear",))]
     assert "rear bump" in names and "front bump" not in names
-    both = BumpManoeuvre().schedule(1.6002)
+    both = BumpOptions().schedule(1.6002)
     assert m.schedule(1.6002, ("rear",))[-1].t1 == pytest.approx(both[-1].t1)
     with pytest.raises(InputError) as exc:
         BumpOptions(corners=("LF", "LF"))

@@ -38,7 +38,6 @@ def register(app: typer.Typer) -> None:
         Craig-Bampton modes, connector tyres; the vehicle's driver and engine aboard unless
         --no-occupants). Writes history.nc, plots like Figs. 6.4-6.11, pickup loads and
         summary.json; warns about spring stops, wheel lift, divergence."""
-        from ..manoeuvres import bump as analysis
         from ..manoeuvres.bump import BumpOptions
         from ..fe.mesh import MeshOptions
         from ..io.vehicle_folder import load_vehicle
@@ -61,9 +60,9 @@ def register(app: typer.Typer) -> None:
                 if no_occupants:
                     vehicle = vehicle.without_occupants()
             with option_errors({"corners": "--corner"}):
-                options.check_corners(vehicle)
+                options.resolve(vehicle)
             say(f"  occupants: {', '.join(vehicle.occupants.names) or 'none'}")
-            result = _run_with_progress(analysis, vehicle, options)
+            result = _run_with_progress(vehicle, options)
             with step(f"writing {out}"), staged_output(out) as stage:
                 save(result.dataset, stage / "history.nc")
                 plot_all(result.dataset, stage, f"{vehicle.name} ({vehicle.variant})",
@@ -76,7 +75,8 @@ def register(app: typer.Typer) -> None:
             _report(result, summary, out)
 
 
-def _run_with_progress(analysis, vehicle, options):
+def _run_with_progress(vehicle, options):
+    """The spec run on the vehicle (``manoeuvres.simulate``) with a bar in simulated time."""
     from rich.progress import (BarColumn, Progress, TextColumn, TimeElapsedColumn,
                                TimeRemainingColumn)
 
@@ -89,7 +89,8 @@ def _run_with_progress(analysis, vehicle, options):
 
         def progress(t, total, phase):
             bar.update(task, total=total, completed=t, description=phase)
-        result = analysis.run(vehicle, options, progress=progress)
+        from ..manoeuvres.simulate import simulate
+        result = simulate(vehicle, options, progress=progress)
         bar.update(task, description="done")
     return result
 

@@ -1,11 +1,13 @@
 """``chassisfe braking``, ``launch``, ``skidpad`` and ``turn-braking``: the critical manoeuvres
-on the slip tyre (``manoeuvres/critical.py``). Each writes history.nc, summary.json and the
-plots of ``report/critical_plots.py``; the single-wheel bump is ``chassisfe bump --corner``."""
+on the slip tyre (``manoeuvres/braking.py``, ``launch.py``, ``skidpad.py``). Each writes
+history.nc, summary.json and the plots of ``report/critical_plots.py``; the single-wheel bump
+is ``chassisfe bump --corner``."""
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
+from types import SimpleNamespace
 from typing import TYPE_CHECKING
 
 import typer
@@ -40,9 +42,9 @@ def _mesh(order: int, elements: int) -> MeshOptions:
 
 def _execute(example: Path, variant: str, no_occupants: bool, out: Path, make_options,
              prefix: str, headline) -> None:
-    """Check the folder, the options (``make_options(manoeuvres.critical)``), read the
+    """Check the folder, the options (``make_options(specs)``, the four specs), read the
     vehicle, run, write, report (exit codes of ``_common.exit_code``)."""
-    from ..manoeuvres import critical as analysis
+    from ..manoeuvres import braking, launch, skidpad
     from ..io.vehicle_folder import load_vehicle
     from ..report.critical_plots import plot_critical
     from ..report.datasets import save
@@ -51,14 +53,17 @@ def _execute(example: Path, variant: str, no_occupants: bool, out: Path, make_op
     with user_errors():
         check_target(out)
         with option_errors(OPTION_NAMES):
-            options = make_options(analysis)
+            options = make_options(SimpleNamespace(
+                BrakingOptions=braking.BrakingOptions, LaunchOptions=launch.LaunchOptions,
+                SkidpadOptions=skidpad.SkidpadOptions,
+                BrakingInTurnOptions=skidpad.BrakingInTurnOptions))
         with step("reading the vehicle"):
             vehicle = load_vehicle(example).with_variant(variant)
             if no_occupants:
                 vehicle = vehicle.without_occupants()
         with option_errors(OPTION_NAMES):
-            options.manoeuvre(vehicle)              # steering input, tyre set: before the build
-        result = _run_with_progress(analysis, vehicle, options)
+            options.resolve(vehicle)                # steering input, tyre set: before the build
+        result = _run_with_progress(vehicle, options)
         with step(f"writing {out}"), staged_output(out) as stage:
             save(result.dataset, stage / "history.nc")
             plot_critical(result.dataset, stage, f"{vehicle.name} ({vehicle.variant})", prefix)

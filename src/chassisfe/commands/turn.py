@@ -118,7 +118,7 @@ def register(app: typer.Typer) -> None:
                 rack = analysis.steering_input(vehicle, options)
             console.print(f"  R = {radius:.3f} m, a = {speed ** 2 / radius:.3f} m/s^2, rack "
                           f"{rack * 1e3:+.3f} mm", highlight=False)
-            result = _run_with_progress(analysis, vehicle, options)
+            result = _run_with_progress(vehicle, options)
             with step(f"writing {out}"), staged_output(out) as stage:
                 save(result.dataset, stage / "history.nc")
                 title = f"{vehicle.name} ({vehicle.variant})"

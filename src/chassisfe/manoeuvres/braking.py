@@ -20,67 +20,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
+from ..errors import InputError
+from ..mbd.vehicle import VehicleMBD
+from ..units import STANDARD_GRAVITY as G
+from .connector_turn import turn_variables
 from .drivers import add_brakes, peak_slip_ratio
-from .runner import Event, Phase, RunRecord, SolverSettings, Variable, peak_pickup_loads
 from .on_wheels import (ROLLING, acceleration_variables, axle_loads, chassis_acceleration,
                         contact_variables, prepare_wheels, static_axles, straight_phases)
-from .settle import check_release_time
-from .connector_turn import turn_variables
+from .runner import Event, Phase, RunRecord, Variable, peak_pickup_loads
+from .simulate import check_positive
+from .straight_line import StraightLine, check_fraction
 from .tyres.force import SpeedController, SpeedDrive
-from .tyres.models import SlipTyre
-from ..mbd.vehicle import VehicleMBD
-from .wheel_turn import WHEEL_NEWTON, G, wheel_events
-
-
-@dataclass(frozen=True)
-class StraightLine:
-    """What the manoeuvres on the slip tyre that start straight share: the speed ramp from
-    the end of the release step (``ramp_start``) and the hold, and their speed controller's
-    target (``speed_at``, ``target_accel``)."""
-
-    speed: float
-    tyre: SlipTyre
-    ramp_time: float = 2.0
-    hold_time: float = 0.5
-    gravity_time: float = 1.0
-    load_steps: int = 2
-    ramp_step: float = 0.01
-    release_time: float = 0.8
-    newton: SolverSettings = WHEEL_NEWTON
-
-    def __post_init__(self):
-        check_release_time(self.release_time)
-
-    @property
-    def solver(self) -> SolverSettings:
-        return self.tyre.solver(self.newton)
-
-    @property
-    def ramp_start(self) -> float:
-        return self.gravity_time + self.release_time
-
-    @property
-    def hold_end(self) -> float:
-        return self.ramp_start + self.ramp_time + self.hold_time
-
-    def cruise(self) -> float:
-        """The speed ramped to and held (m/s)."""
-        return self.speed
-
-    def speed_at(self, t: float) -> float:
-        return self.cruise() * min(1.0, max(0.0, (t - self.ramp_start) / self.ramp_time))
-
-    def target_accel(self, t: float) -> float:
-        inside = self.ramp_start < t < self.ramp_start + self.ramp_time
-        return self.cruise() / self.ramp_time if inside else 0.0
-
-    def straight_speed(self, ds) -> float:
-        """Chassis speed at the end of the hold (m/s)."""
-        i = max(int(np.searchsorted(ds["time"].values, self.hold_end - 1e-9)) - 1, 0)
-        return float(np.linalg.norm(ds["chassis_v"].values[i, :2]))
+from .wheel_turn import wheel_events
 
 
 def deceleration_profile(t0: float, v0, decel: float, onset: float):
@@ -104,8 +59,9 @@ def deceleration_profile(t0: float, v0, decel: float, onset: float):
 
 
 @dataclass(frozen=True)
-class Braking(StraightLine):
-    """SI: ``decel`` the target deceleration (m/s^2, > 0), ``bias`` the front share of the
+class BrakingOptions(StraightLine):
+    """Straight-line braking (module docstring), the approach of :class:`StraightLine`. SI:
+    ``decel`` the target deceleration (m/s^2, > 0), ``bias`` the front share of the
     brake torque, ``end_speed`` where the braking step ends, ``onset`` (s) the deceleration's
     rise, ``brake_step`` (s), ``brakes`` the brake controller's time constants, ``lock_slip``
     the slip ratio of a locked wheel (event), ``steady_delay`` (s) after the onset before the
@@ -119,7 +75,15 @@ class Braking(StraightLine):
     brakes: SpeedController = field(default=SpeedController(tau=0.1, integral_time=0.5))
     lock_slip: float = -0.3
     steady_delay: float = 0.15
-    name: str = "braking"
+    name: ClassVar[str] = "braking"
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_positive(self, ("decel", "brake_step", "onset"))
+        check_fraction(self, "bias")
+        if not (1.0 <= self.end_speed < self.speed):
+            raise InputError(f"must be at least 1 m/s and below the speed {self.speed:g}, got "
+                             f"{self.end_speed!r}", field="end_speed")
 
     @property
     def brake_start(self) -> float:

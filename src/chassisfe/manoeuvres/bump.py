@@ -37,7 +37,7 @@ The manoeuvre follows the contract of ``manoeuvres/runner.py``.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, ClassVar
 
 import numpy as np
 
@@ -109,8 +109,12 @@ class StepPolicy:
 
 
 @dataclass(frozen=True)
-class BumpManoeuvre:
-    """Table 6.2 and 6.3 with the thesis's values (SI)."""
+class BumpOptions(ManoeuvreOptions):
+    """The bump (module docstring), Tables 6.2 and 6.3 with the thesis's values (SI): the
+    cam's ``height`` and ``length``, ``pad`` s of zeros before it, ``after`` s after the rear
+    wheels land; ``steps`` the time-step policy; ``corners`` the corners whose ground rises
+    (None: all four; one corner: the single-wheel bump); ``solver`` the Newton settings;
+    ``bump`` False runs the gravity and velocity steps only."""
 
     speed: float = 11.176
     ramp_time: float = 5.0
@@ -125,9 +129,42 @@ class BumpManoeuvre:
     steps: StepPolicy = StepPolicy()
     # 1e-5 instead of 1e-6: 19 % fewer Newton iterations, peak pickup loads within 0.04 %
     solver: SolverSettings = SolverSettings(newton_tolerance=1e-5)
-    bump: bool = True               # False: gravity and velocity steps only
-    corners: tuple[str, ...] | None = None   # bumped corners (None: all)
-    name: str = "bump"
+    bump: bool = True
+    corners: tuple[str, ...] | None = None
+    name: ClassVar[str] = "bump"
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.corners is not None:
+            if isinstance(self.corners, str):
+                object.__setattr__(self, "corners", (self.corners,))
+            names = tuple(self.corners)
+            if not names or not all(isinstance(c, str) and c for c in names) or len(
+                    set(names)) != len(names):
+                raise InputError(f"must be distinct corner names, got {self.corners!r}",
+                                 field="corners")
+            object.__setattr__(self, "corners", names)
+        for name in ("height", "pad", "after"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise InputError(f"must be >= 0, got {value!r}", field=name)
+        if not (np.isfinite(self.length) and self.length > 0):
+            raise InputError(f"must be > 0, got {self.length!r}", field="length")
+
+    def check_corners(self, vehicle: Vehicle) -> None:
+        """Every bumped corner is one of the vehicle's (a one-line InputError otherwise)."""
+        if self.corners is None:
+            return
+        known = [c.name for c in vehicle.require_suspension().corners]
+        bad = [c for c in self.corners if c not in known]
+        if bad:
+            raise InputError(f"unknown corner {bad[0]!r} (one of {', '.join(known)})",
+                             field="corners")
+
+    def resolve(self, vehicle: Vehicle) -> "BumpOptions":
+        """Nothing of the bump depends on the vehicle but its corners' names (checked)."""
+        self.check_corners(vehicle)
+        return self
 
     def bumped(self, corner: str) -> bool:
         return self.corners is None or corner in self.corners
@@ -280,59 +317,7 @@ def merged(phases: list[Phase]) -> list[Phase]:
     return out
 
 
-@dataclass(frozen=True)
-class BumpOptions(ManoeuvreOptions):
-    """Table 6.3 (SI): the cam's ``height`` and ``length``, ``pad`` s of zeros before it,
-    ``after`` s after the rear wheels land; ``steps`` the time-step policy; ``corners`` the
-    corners whose ground rises (None: all four; one corner: the single-wheel bump);
-    ``solver`` the Newton settings (None: the bump's own, manoeuvres/bump.py)."""
-
-    height: float = 0.0254
-    length: float = 0.1016
-    pad: float = 0.25
-    after: float = 0.5
-    steps: StepPolicy = StepPolicy()
-    corners: tuple[str, ...] | None = None
-    solver: SolverSettings | None = None
-
-    def __post_init__(self):
-        super().__post_init__()
-        if self.corners is not None:
-            if isinstance(self.corners, str):
-                object.__setattr__(self, "corners", (self.corners,))
-            names = tuple(self.corners)
-            if not names or not all(isinstance(c, str) and c for c in names) or len(
-                    set(names)) != len(names):
-                raise InputError(f"must be distinct corner names, got {self.corners!r}",
-                                 field="corners")
-            object.__setattr__(self, "corners", names)
-        for name in ("height", "pad", "after"):
-            value = getattr(self, name)
-            if not (np.isfinite(value) and value >= 0):
-                raise InputError(f"must be >= 0, got {value!r}", field=name)
-        if not (np.isfinite(self.length) and self.length > 0):
-            raise InputError(f"must be > 0, got {self.length!r}", field="length")
-
-    def manoeuvre(self) -> BumpManoeuvre:
-        solver = {} if self.solver is None else {"solver": self.solver}
-        return BumpManoeuvre(speed=self.speed, ramp_time=self.ramp_time,
-                             hold_time=self.hold_time, height=self.height, length=self.length,
-                             pad=self.pad, after=self.after, steps=self.steps,
-                             corners=self.corners, **solver)
-
-    def check_corners(self, vehicle: Vehicle) -> None:
-        """Every bumped corner is one of the vehicle's (a one-line InputError otherwise)."""
-        if self.corners is None:
-            return
-        known = [c.name for c in vehicle.require_suspension().corners]
-        bad = [c for c in self.corners if c not in known]
-        if bad:
-            raise InputError(f"unknown corner {bad[0]!r} (one of {', '.join(known)})",
-                             field="corners")
-
-
 def run(vehicle: Vehicle, options: BumpOptions = BumpOptions(), progress=None
         ) -> ManoeuvreResult:
     """Build, settle, drive and bump (module docstring)."""
-    options.check_corners(vehicle)
-    return simulate(vehicle, options.manoeuvre(), options.model(), options, progress)
+    return simulate(vehicle, options, progress)

@@ -21,19 +21,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
+from ..mbd.vehicle import VehicleMBD
 from ..model.tyre import magic_formula
-from .braking import StraightLine
+from ..units import STANDARD_GRAVITY as G
+from .connector_turn import turn_variables
 from .drivers import SlipRatioDrive, peak_slip_ratio
-from .runner import Event, Phase, RunRecord, Variable, peak_pickup_loads
 from .on_wheels import (ROLLING, acceleration_variables, axle_loads, chassis_acceleration,
                         contact_variables, prepare_wheels, static_axles, straight_phases)
-from .connector_turn import turn_variables
+from .runner import Event, Phase, RunRecord, Variable, peak_pickup_loads
+from .simulate import check_positive
+from .straight_line import StraightLine
 from .tyres.force import add_rear_drive
-from ..mbd.vehicle import VehicleMBD
-from .wheel_turn import G, wheel_events
+from .wheel_turn import wheel_events
 
 
 def traction_limit(tyre, axles: dict, wheels: dict, kappa: float) -> dict:
@@ -59,17 +62,25 @@ def traction_limit(tyre, axles: dict, wheels: dict, kappa: float) -> dict:
 
 
 @dataclass(frozen=True)
-class Launch(StraightLine):
-    """SI: ``launch_time`` (s), ``max_torque`` (N m at the wheels), ``launch_step`` (s);
-    ``slip_tau`` (s) the traction loop's time constant; ``steady_delay`` (s) after the
-    launch's start before the steady window."""
+class LaunchOptions(StraightLine):
+    """The launch from ``speed`` (m/s, low) at the rear tyres' peak slip ratio (module
+    docstring), the approach of :class:`StraightLine`. SI: ``launch_time`` (s),
+    ``max_torque`` (N m at the wheels), ``launch_step`` (s); ``slip_tau`` (s) the traction
+    loop's time constant; ``steady_delay`` (s) after the launch's start before the steady
+    window."""
 
+    speed: float = 3.0
+    ramp_time: float = 1.0
     launch_time: float = 1.5
     max_torque: float = 1500.0
     launch_step: float = 0.005
     slip_tau: float = 0.05
     steady_delay: float = 0.3
-    name: str = "launch"
+    name: ClassVar[str] = "launch"
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_positive(self, ("launch_time", "max_torque", "launch_step"))
 
     @property
     def launch_start(self) -> float:

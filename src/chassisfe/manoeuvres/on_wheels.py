@@ -24,11 +24,15 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from .contract import SolverSettings
 from .runner import Phase, RunRecord, Variable
 from .connector_turn import prepare_turn
 from ..mbd.vehicle import DOF_NAMES, TABLE_6_2, VehicleMBD
 from .tyres.wheels import add_wheels, attach_wheel_sensors
 
+#: modified Newton on wheels: how slowly it may contract (and for how many iterations) before
+#: it builds a new Jacobian, the costly part with a flexible chassis
+WHEEL_NEWTON = SolverSettings(newton_contractivity=0.5, newton_iterations=8)
 ROLLING = DOF_NAMES               # ground nodes after the switch: all pinned (they carry nothing)
 
 

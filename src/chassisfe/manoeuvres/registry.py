@@ -14,7 +14,8 @@ a radius needs, the tyre set, the corners of a single-wheel bump), still before 
 
 Names: ``bump`` (thesis 6.1; ``corners`` makes it the single-wheel bump), ``turn`` (6.2),
 ``braking``, ``launch``, ``skidpad``, ``turn-braking`` (the critical manoeuvres on the slip
-tyre, ``manoeuvres/critical.py``). A new manoeuvre plugs in with :func:`register`.
+tyre, ``manoeuvres/braking.py``, ``launch.py``, ``skidpad.py``). A new manoeuvre plugs in
+with :func:`register`.
 """
 
 from __future__ import annotations
@@ -28,7 +29,8 @@ from typing import Callable, Literal, Mapping
 
 from ..errors import InputError
 from ..model.vehicle import Vehicle
-from . import bump, critical, turn
+from . import braking, bump, launch, skidpad, turn
+from .simulate import simulate
 
 
 @dataclass(frozen=True)
@@ -41,7 +43,7 @@ class ManoeuvreSpec:
 
     name: str
     options: type
-    run: Callable
+    run: Callable = simulate
     defaults: Mapping[str, object] = field(default_factory=dict)
     steady: Callable[[object], tuple[float, ...]] = lambda manoeuvre: ()
     summary: str = ""
@@ -72,14 +74,10 @@ class ManoeuvreSpec:
         return self.options(**{**self.defaults, **implied, **given})
 
     def prepare(self, vehicle: Vehicle, options) -> None:
-        """The checks that need the vehicle, before anything is built: the manoeuvre object
-        (steering input for the radius, the tyre set) or the bumped corners."""
-        if hasattr(options, "check_corners"):
-            options.check_corners(vehicle)
-        elif isinstance(options, turn.TurnOptions):
-            turn.manoeuvre(vehicle, options)
-        elif hasattr(options, "manoeuvre"):
-            options.manoeuvre(vehicle)
+        """The checks that need the vehicle, before anything is built: the spec resolved on
+        it (``options.resolve(vehicle)``: the steering input for the radius, the tyre set,
+        the bumped corners)."""
+        options.resolve(vehicle)
 
 
 def settable(hints: Mapping[str, object]) -> list[str]:
@@ -201,25 +199,25 @@ def lookup(name: str, option: str = "--manoeuvres") -> ManoeuvreSpec:
                      field=option)
 
 
-register(ManoeuvreSpec("bump", bump.BumpOptions, bump.run, steady=_hold_end,
+register(ManoeuvreSpec("bump", bump.BumpOptions, steady=_hold_end,
                        summary="the thesis's two-wheel bump (corners=LF: a kerb strike)"))
 # A short connector turn: 30 m radius at 11.2 m/s (thesis 6.2.1), a 2 s ramp, the rigid
 # kinematics (one yaw rate: the thesis's Eq. 6.7 pulls the front track apart over a turn,
 # 21 mm in 20 deg on examples/pushrod_arb, whose springs then sit on their stops at up to
 # 53 kN: loads of the kinematics, not of the car; docs/own-car.md).
-register(ManoeuvreSpec("turn", turn.TurnOptions, turn.run,
+register(ManoeuvreSpec("turn", turn.TurnOptions, simulate,
                        dict(tyre="connector", ramp_time=2.0, hold_time=0.5,
                             kinematics="rigid"), _hold_end,
                        "constant-radius turn (tyre=connector, rolling or slip)"))
-register(ManoeuvreSpec("braking", critical.BrakingOptions, critical.run, steady=_braking,
+register(ManoeuvreSpec("braking", braking.BrakingOptions, steady=_braking,
                        summary="straight-line braking on the slip tyre"))
-register(ManoeuvreSpec("launch", critical.LaunchOptions, critical.run, steady=_launch,
+register(ManoeuvreSpec("launch", launch.LaunchOptions, steady=_launch,
                        summary="launch at the rear tyres' traction limit"))
 GIVEN_SPEED = {"speed": {"auto_speed": False}}     # a speed given is the speed driven
-register(ManoeuvreSpec("skidpad", critical.SkidpadOptions, critical.run, steady=_skidpad,
+register(ManoeuvreSpec("skidpad", skidpad.SkidpadOptions, steady=_skidpad,
                        summary="the FSAE skidpad near the tyres' limit",
                        implies=GIVEN_SPEED))
-register(ManoeuvreSpec("turn-braking", critical.BrakingInTurnOptions, critical.run,
+register(ManoeuvreSpec("turn-braking", skidpad.BrakingInTurnOptions,
                        steady=_turn_braking, summary="braking in the skidpad turn",
                        implies=GIVEN_SPEED))
 

@@ -28,7 +28,7 @@ log = logging.getLogger(__name__)
 MAX_MODES = 500
 
 
-def _check_positive(options, names) -> None:
+def check_positive(options, names) -> None:
     for name in names:
         value = getattr(options, name)
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(
@@ -82,9 +82,16 @@ class ManoeuvreOptions(ModelOptions):
 
     def __post_init__(self):
         super().__post_init__()
-        _check_positive(self, ("speed", "ramp_time"))
+        check_positive(self, ("speed", "ramp_time"))
         if not (np.isfinite(self.hold_time) and self.hold_time >= 0):
             raise InputError(f"must be >= 0, got {self.hold_time!r}", field="hold_time")
+
+    def resolve(self, vehicle: Vehicle):
+        """The manoeuvre this spec runs on ``vehicle`` (the contract's object, what the runner
+        runs), with what depends on the vehicle filled in and checked (a one-line
+        InputError naming the field, before anything is built): here the spec itself; a
+        manoeuvre that needs the vehicle (a tyre set, a steering input) overrides it."""
+        return self
 
     def model(self) -> ModelOptions:
         return ModelOptions(**{f.name: getattr(self, f.name) for f in fields(ModelOptions)})
@@ -213,11 +220,13 @@ def choose_exudyn_module(fast: bool) -> str:
     return "exudynCPPfast" if loaded or ("exudyn" not in sys.modules and fast) else "exudynCPP"
 
 
-def simulate(vehicle: Vehicle, manoeuvre: Manoeuvre, model: ModelOptions = ModelOptions(),
-             options=None, progress=None) -> ManoeuvreResult:
-    """Build the multibody vehicle once (``mbd/vehicle.py``), run ``manoeuvre`` on it with the
-    bulkheads' and pickups' histories, and return the result (``options``: what the user
-    asked for, kept with it)."""
+def simulate(vehicle: Vehicle, options, progress=None) -> ManoeuvreResult:
+    """Any manoeuvre's spec (its options) on ``vehicle``: resolved on the vehicle
+    (``options.resolve(vehicle)``: a one-line InputError before anything is built), the
+    multibody vehicle built once (``mbd/vehicle.py``), the manoeuvre run on it with the
+    bulkheads' and pickups' histories, and the result (the spec kept with it)."""
+    manoeuvre: Manoeuvre = options.resolve(vehicle)
+    model = options.model()
     choose_exudyn_module(model.fast_module)
     t0 = time.perf_counter()
     vm = build_vehicle_mbd(vehicle, model.mbd(smallest_step(manoeuvre)))
@@ -230,5 +239,5 @@ def simulate(vehicle: Vehicle, manoeuvre: Manoeuvre, model: ModelOptions = Model
     record.dataset.attrs.update(vehicle=vehicle.name, variant=vehicle.variant,
                                 bulkhead_nodes=" ".join(bulk))
     modes = vm.reduction.basis.n_modes if vm.reduction is not None else 0
-    return ManoeuvreResult(vehicle.name, vehicle.variant, options or model, record, modes,
+    return ManoeuvreResult(vehicle.name, vehicle.variant, options, record, modes,
                            {"build_s": t_build})

@@ -1,6 +1,6 @@
 """The skidpad and braking in a turn on the slip tyre (issue 14, critical manoeuvres).
 
-**Skidpad** (:class:`Skidpad`): the steady turn on the FSAE skidpad's centre-line radius
+**Skidpad** (:class:`SkidpadOptions`): the steady turn on the FSAE skidpad's centre-line radius
 (9.125 m) at a speed near the tyres' limit, v = sqrt(f mu_y g R) with mu_y the Magic Formula's
 peak lateral friction at the settled car's mean static wheel load and f (``margin``) below 1,
 or a given ``speed``. Phases after the gravity settle as every manoeuvre on the slip tyre
@@ -11,7 +11,7 @@ steer on the yaw-rate error against v / R: the path's radius is held, whatever t
 angles need. The speed controller keeps the speed. The turn lasts until the car has yawed by
 ``angle`` (at most 80 deg on wheels, ``mbd/wheels.MAX_YAW``).
 
-**Braking in a turn** (:class:`TurnBraking`): the skidpad state, then the brakes
+**Braking in a turn** (:class:`BrakingInTurnOptions`): the skidpad state, then the brakes
 (``mbd/braking.add_braking``) at a target deceleration while the steering controller holds
 the radius; events for combined slip beyond the friction ellipse (``combined_slip``: the
 tyres' (F_x / F_x,peak)^2 + (F_y / F_y,peak)^2 above 0.98 at their load), wheel lock and lift.
@@ -20,45 +20,90 @@ tyres' (F_x / F_x,peak)^2 + (F_y / F_y,peak)^2 above 0.98 at their load), wheel 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import ClassVar
 
 import numpy as np
 
+from ..errors import InputError
+from ..mbd.vehicle import VehicleMBD
 from ..model.tyre import magic_formula
-from .braking import StraightLine, add_braking, brake_variables, lock_events
+from ..model.vehicle import Vehicle
+from ..units import STANDARD_GRAVITY as G
+from .braking import add_braking, brake_variables, lock_events
+from .connector_turn import turn_variables
 from .drivers import SteeringGains, YawRateSteering
-from .runner import Event, Phase, RunRecord, Variable, peak_pickup_loads
 from .on_wheels import (ROLLING, acceleration_variables, chassis_acceleration, contact_variables,
                         prepare_wheels, static_axles, straight_phases)
-from .connector_turn import turn_variables
+from .runner import Event, Phase, RunRecord, Variable, peak_pickup_loads
+from .simulate import check_positive
+from .straight_line import StraightLine, check_fraction
 from .tyres.force import SpeedController
-from ..mbd.vehicle import VehicleMBD
-from .wheel_turn import G, SteerTable, wheel_events
+from .turn import steer_table, steering_input
+from .tyres.wheels import MAX_YAW
+from .wheel_turn import SteerTable, wheel_events
 
 SKIDPAD_RADIUS = 9.125           # m: FSAE skidpad, centre line (inner 15.25 m + 3 m) / 2
 
 
+#: the speed controller in a turn near the limit: the slip angles' drag (m a_y sin alpha, a
+#: third of the weight's worth at 0.9 g) needs a quicker integral than the straight ramp
+TURN_SPEED = SpeedController(tau=0.2, integral_time=0.3)
+
+
 @dataclass(frozen=True)
-class Skidpad(StraightLine):
-    """SI: ``radius`` signed (+ right turn), ``rack_travel`` its Eq. 6.4 travel, ``steer`` the
-    calibration; ``speed`` 0 picks v = sqrt(margin mu_y g R) after the settle; ``angle`` (rad)
-    of yaw in the turn, ``steer_time``, ``turn_step``, ``steady_delay`` (s after the rack
-    ramp before the steady window); ``gains`` the steering controller's."""
+class SkidpadOptions(StraightLine):
+    """The skidpad (module docstring), the approach of :class:`StraightLine`. SI: ``radius``
+    (m, the FSAE centre line by default) and ``direction``; with ``auto_speed`` the speed is
+    v = sqrt(margin mu_y g R) (mu_y the tyres' peak at the static load, found after the
+    settle), else ``speed``; ``angle`` (rad, as every angle inside; the CLI's ``--angle`` is
+    in degrees) of yaw in the turn (at most 80 deg on wheels), ``steer_time``,
+    ``turn_step``, ``steady_delay`` (s after the rack ramp before the steady window);
+    ``gains`` the steering controller's. Resolved on the vehicle (:meth:`resolve`):
+    ``rack_travel`` the Eq. 6.4 travel for the radius and ``steer`` the calibration."""
 
     radius: float = SKIDPAD_RADIUS
-    rack_travel: float = 0.0
-    steer: SteerTable | None = None
+    direction: str = "right"
+    auto_speed: bool = True
     margin: float = 0.9
-    angle: float = math.radians(70)
+    angle: float = math.radians(70.0)
     steer_time: float = 0.5
     turn_step: float = 0.01
     steady_delay: float = 0.3
     gains: SteeringGains = SteeringGains()
-    state: dict = field(default_factory=dict, compare=False, repr=False)
-    name: str = "skidpad"
+    rack_travel: float = 0.0
+    steer: SteerTable | None = None
+    state: dict = field(default_factory=dict, init=False, compare=False, repr=False)
+    name: ClassVar[str] = "skidpad"
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_positive(self, ("radius", "margin", "angle", "steer_time", "turn_step"))
+        check_fraction(self, "margin")     # of the tyres' peak: above 1 they cannot hold it
+        if self.direction not in ("right", "left"):
+            raise InputError(f"must be right or left, got {self.direction!r}",
+                             field="direction")
+        if self.angle > MAX_YAW:
+            raise InputError(f"at most {math.degrees(MAX_YAW):.0f} deg on wheels, got "
+                             f"{math.degrees(self.angle):g} deg", field="angle")
+
+    @property
+    def signed_radius(self) -> float:
+        """The path radius, + for a right turn (SAE y right)."""
+        return self.radius if self.direction == "right" else -self.radius
+
+    def slip_tyre(self, vehicle: Vehicle):
+        """The slip tyre with a speed controller quick enough for the turn's drag."""
+        return replace(super().slip_tyre(vehicle), controller=TURN_SPEED)
+
+    def resolve(self, vehicle: Vehicle) -> "SkidpadOptions":
+        """The tyre set, the rack travel for the radius and the steering calibration."""
+        rack = steering_input(vehicle, self)
+        return replace(super().resolve(vehicle), rack_travel=rack,
+                       steer=steer_table(vehicle, rack))
 
     def cruise(self) -> float:
-        return self.speed if self.speed > 0 else self.state.get("speed", 0.0)
+        return self.state.get("speed", 0.0) if self.auto_speed else self.speed
 
     @property
     def turn_start(self) -> float:
@@ -69,7 +114,7 @@ class Skidpad(StraightLine):
 
     def turn_time(self) -> float:
         """Steer ramp and steady turn up to ``angle`` of yaw (the ramp yaws by v/R T/2)."""
-        return 0.5 * self.steer_time + self.angle * abs(self.radius) / self.cruise()
+        return 0.5 * self.steer_time + self.angle * self.radius / self.cruise()
 
     @property
     def turn_end(self) -> float:
@@ -86,7 +131,7 @@ class Skidpad(StraightLine):
         a = self.margin * mu * G
         return {"mu_y_static": mu, "mean_static_load_n": float(loads.mean()),
                 "target_lateral_acceleration_m_per_s2": a,
-                "speed_m_per_s": math.sqrt(a * abs(self.radius))}
+                "speed_m_per_s": math.sqrt(a * self.radius)}
 
     # --- the manoeuvre contract (manoeuvres/runner.py) --------------------------------------
     def prepare(self, vm: VehicleMBD, record: RunRecord) -> None:
@@ -94,7 +139,7 @@ class Skidpad(StraightLine):
         slope = float(np.interp(self.rack_travel, self.steer.rack, self.steer.delta)
                       / self.rack_travel)
         ctl = YawRateSteering(vm, lambda t: self.rack_travel * self.steer_ramp(t),
-                              lambda t: self.steer_ramp(t) / self.radius, slope,
+                              lambda t: self.steer_ramp(t) / self.signed_radius, slope,
                               self.steer.wheelbase, self.gains, self.turn_start)
         record.extra.update(steering=ctl)
         self.prepare_more(vm, wheels, record)
@@ -125,19 +170,19 @@ class Skidpad(StraightLine):
         w = self.steady_window(m["time"])
         if w.any():
             radius = m["speed"][w] ** 2 / np.maximum(np.abs(m["ay"][w]), 1e-9)
-            off = np.flatnonzero(np.abs(radius / abs(self.radius) - 1) > 0.05)
+            off = np.flatnonzero(np.abs(radius / self.radius - 1) > 0.05)
             if len(off):
                 out.append(Event("radius_lost", float(m["time"][w][off[0]]), "car",
                                  f"path radius {radius[off[0]]:.2f} m, more than 5 % off "
-                                 f"{abs(self.radius):.3f} m: the tyres cannot hold it"))
+                                 f"{self.radius:.3f} m: the tyres cannot hold it"))
         return out
 
     def attributes(self, record: RunRecord) -> dict:
-        return {"speed_m_per_s": self.cruise(), "radius_m": self.radius,
+        return {"speed_m_per_s": self.cruise(), "radius_m": self.signed_radius,
                 "turn_start_s": self.turn_start, "steer_time_s": self.steer_time,
                 "turn_end_s": self.turn_end, "switch_to_wheels_s": self.ramp_start,
                 "hold_end_s": self.hold_end, "friction_margin": self.margin,
-                "lateral_acceleration_m_per_s2": self.cruise() ** 2 / abs(self.radius),
+                "lateral_acceleration_m_per_s2": self.cruise() ** 2 / self.radius,
                 "front_corners": " ".join(record.extra["front"]),
                 "vehicle_mass_kg": float(record.extra.get("mass", np.nan)),
                 "tyre": self.tyre.name,
@@ -160,7 +205,7 @@ class Skidpad(StraightLine):
 
     def summary(self, record: RunRecord) -> dict:
         ds = record.dataset
-        out = {"radius_m": abs(self.radius), "direction": "right" if self.radius > 0 else
+        out = {"radius_m": self.radius, "direction": "right" if self.signed_radius > 0 else
                "left", "speed_m_per_s": self.cruise(), "limit": record.extra.get("limit"),
                "rack_feed_forward_mm": self.rack_travel * 1e3}
         if not ds.sizes["time"]:
@@ -184,11 +229,13 @@ class Skidpad(StraightLine):
 
 
 @dataclass(frozen=True)
-class TurnBraking(Skidpad):
+class BrakingInTurnOptions(SkidpadOptions):
     """The skidpad state for ``corner_time`` s of steady turn, then braking at ``decel``
     (m/s^2) with front share ``bias`` for ``brake_time`` s (or to ``end_speed``), the
     steering controller holding the radius."""
 
+    margin: float = 0.8
+    angle: float = math.radians(75.0)
     decel: float = 0.5 * G
     bias: float = 0.6
     corner_time: float = 0.5
@@ -199,7 +246,12 @@ class TurnBraking(Skidpad):
     brakes: SpeedController = field(default=SpeedController(tau=0.1, integral_time=0.5))
     lock_slip: float = -0.3
     combined_limit: float = 0.98
-    name: str = "braking in a turn"
+    name: ClassVar[str] = "braking in a turn"
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_positive(self, ("decel", "corner_time", "brake_time", "brake_step"))
+        check_fraction(self, "bias")
 
     @property
     def brake_start(self) -> float:

@@ -10,15 +10,17 @@ of the thesis's Fig. 6.6 ("no apparent change" in pitch while accelerating).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
-from .runner import Phase, RunRecord, SolverSettings, chassis_x0, speed_ramp
 from ..mbd.vehicle import TABLE_6_2, VehicleMBD
+from .runner import Phase, RunRecord, SolverSettings, chassis_x0, speed_ramp
+from .simulate import ManoeuvreOptions
 
 
 @dataclass(frozen=True)
-class SpeedStep:
+class SpeedStep(ManoeuvreOptions):
     """SI: ``step`` the fixed time step (5 per period of the 10 Hz body modes, as the bump)."""
 
     speed: float = 11.176
@@ -28,7 +30,7 @@ class SpeedStep:
     gravity_time: float = 1.0
     load_steps: int = 2
     solver: SolverSettings = SolverSettings()
-    name: str = "speed step"
+    name: ClassVar[str] = "speed step"
 
     def prepare(self, vm: VehicleMBD, record: RunRecord) -> None:
         pass

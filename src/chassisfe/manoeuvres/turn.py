@@ -105,6 +105,10 @@ class TurnOptions(ManoeuvreOptions):
     def signed_radius(self) -> float:
         return self.radius if self.direction == "right" else -self.radius
 
+    def resolve(self, vehicle: Vehicle):
+        """The turn manoeuvre of the tyre on ``vehicle`` (:func:`manoeuvre`)."""
+        return manoeuvre(vehicle, self)
+
 
 def steering_input(vehicle: Vehicle, options: TurnOptions) -> float:
     """Rack travel (m) for the mean steer l / R (Eq. 6.4), within the rack's travel and the
@@ -152,4 +156,4 @@ def manoeuvre(vehicle: Vehicle, options: TurnOptions):
 def run(vehicle: Vehicle, options: TurnOptions = TurnOptions(), progress=None
         ) -> ManoeuvreResult:
     """Steering input, then the turn (module docstring); bad input fails before the build."""
-    return simulate(vehicle, manoeuvre(vehicle, options), options.model(), options, progress)
+    return simulate(vehicle, options, progress)

@@ -54,7 +54,7 @@ from ..model.tyre import magic_formula
 from ..units import STANDARD_GRAVITY
 from .drivers import SteeringGains, YawRateSteering
 from .runner import Event, Phase, RunRecord, SolverSettings, Variable
-from .on_wheels import ROLLING, contact_variables, prepare_wheels, straight_phases
+from .on_wheels import WHEEL_NEWTON, ROLLING, contact_variables, prepare_wheels, straight_phases
 from .settle import check_release_time
 from .connector_turn import Kinematics, turn_attributes, turn_summary, turn_variables
 from .turn_steady import saturation, steady_motion, switch_contact
@@ -66,9 +66,6 @@ Steering = Literal["fixed", "yaw-rate"]
 STEERING = ("fixed", "yaw-rate")
 #: friction use of the Magic Formula tyre counted as its limit (of its peaks at the load)
 MF_LIMIT = 0.98
-#: modified Newton: how slowly it may contract (and for how many iterations) before it builds
-#: a new Jacobian, the costly part with a flexible chassis
-WHEEL_NEWTON = SolverSettings(newton_contractivity=0.5, newton_iterations=8)
 #: the turn's: a new Jacobian when an iteration contracts by less than 4x or after 4, and a
 #: Newton tolerance of 1e-5 instead of 1e-6: the quick slip turn of benchmarks/turn_speed.py
 #: took 1596 iterations and 13 Jacobians instead of 2392 and 11, lateral acceleration, roll

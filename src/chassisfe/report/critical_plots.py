@@ -1,6 +1,7 @@
 """Plots of a critical manoeuvre (braking, launch, skidpad, braking in a turn; matplotlib):
 the chassis's speed and accelerations with the phase marks, and per wheel the tyre load, the
-tyre forces and the slips. From the Dataset of ``manoeuvres/critical.py``; nothing computed here
+tyre forces and the slips. From the Dataset of the manoeuvres on the
+slip tyre (``manoeuvres/braking.py``, ``launch.py``, ``skidpad.py``); nothing computed here
 beyond unit conversions."""
 
 from __future__ import annotations

@@ -7,9 +7,9 @@ as a history Dataset the correlation compares (``analyses/testdata/correlation.p
 - ``turn``: the turn of ``manoeuvres/turn.py`` (the connector tyre by default, the map's
   ``tyre``) at the logged speed, radius from the logged steering, steer ramp and angle
   (``analyses/testdata/logged_inputs.py``);
-- ``skidpad``: the skidpad of ``manoeuvres/critical.py`` at the logged speed on the logged
+- ``skidpad``: the skidpad of ``manoeuvres/skidpad.py`` at the logged speed on the logged
   path's radius (speed over yaw rate), the logged angle and steer ramp;
-- ``launch``: the launch of ``manoeuvres/critical.py`` from the logged speed at its start, for
+- ``launch``: the launch of ``manoeuvres/launch.py`` from the logged speed at its start, for
   the logged launch's length.
 
 Each approaches as its manoeuvre does (a ramp to the speed and a hold; ``ramp_time`` and
@@ -56,11 +56,13 @@ from ...model.testlog import ChannelMap
 from ...model.vehicle import Vehicle
 from ..statics import twist
 from ...manoeuvres.bump import BumpOptions, run as run_bump
-from ...manoeuvres.critical import LaunchOptions, SkidpadOptions, run as run_critical
+from ...manoeuvres.launch import LaunchOptions
+from ...manoeuvres.simulate import simulate
+from ...manoeuvres.skidpad import SkidpadOptions
 from .logged_inputs import launch_inputs, skidpad_inputs, turn_angle, turn_inputs
 from .signals import Series
 from .strain_gauges import frame_block, gauge_strains, modal_strains, sites_for
-from ...manoeuvres.turn import TurnOptions, run as run_turn
+from ...manoeuvres.turn import TurnOptions
 
 
 @dataclass(frozen=True)
@@ -146,8 +148,7 @@ def recreate_manoeuvre(vehicle: Vehicle, series: dict[str, Series], cmap: Channe
                        options: CorrelateOptions, progress=None):
     """The turn, skidpad or launch at the logged inputs; the ManoeuvreResult."""
     opts = manoeuvre_options(vehicle, series, cmap, options)
-    run = run_turn if isinstance(opts, TurnOptions) else run_critical
-    return _completed(run(vehicle, opts, progress))
+    return _completed(simulate(vehicle, opts, progress))
 
 
 def with_gauges(result, cmap: ChannelMap) -> xr.Dataset:

@@ -1,0 +1,101 @@
+"""What the manoeuvres on the slip tyre that start straight share (braking, launch, the
+skidpad and braking in a turn): the spec's common fields and their one set of defaults.
+
+The approach is the same for all: the gravity settle, the release (``release_time``), the
+switch to the slip tyres (the vehicle's Magic Formula set, ``tyres:`` in vehicle.yaml; its
+low-speed regularisation ``v_low``, m/s) and a speed ramp to ``speed`` (m/s) over
+``ramp_time`` (s, steps of ``ramp_step``) by the rear-wheel speed controller, then
+``hold_time`` (s) at speed (``manoeuvres/on_wheels.py``). SI inside. A spec is resolved on
+its vehicle (:meth:`StraightLine.resolve`: the tyre set, for the skidpad the steering input)
+before anything is built.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..errors import InputError
+from ..model.vehicle import Vehicle
+from .contract import SolverSettings
+from .on_wheels import WHEEL_NEWTON
+from .settle import RELEASE_TIME
+from .simulate import ManoeuvreOptions, check_positive
+from .tyres.models import SlipTyre
+
+
+@dataclass(frozen=True)
+class StraightLine(ManoeuvreOptions):
+    """The shared fields (module docstring); ``tyre`` is resolved from the vehicle
+    (:meth:`resolve`), None before; ``newton`` the modified-Newton settings the tyre's
+    solver starts from; ``speed_at(t)`` and ``target_accel(t)`` the speed controller's
+    target."""
+
+    speed: float = 10.0
+    ramp_time: float = 2.0
+    hold_time: float = 0.3
+    ramp_step: float = 0.01
+    v_low: float = 1.0
+    gravity_time: float = 1.0
+    load_steps: int = 2
+    release_time: float = 0.8
+    newton: SolverSettings = WHEEL_NEWTON
+    tyre: SlipTyre | None = None
+
+    def __post_init__(self):
+        super().__post_init__()
+        check_positive(self, ("ramp_step", "v_low"))
+        if not self.release_time >= RELEASE_TIME:
+            # shorter, the wheels take over with the settle's in-plane reactions still stored
+            raise InputError(f"must be at least the settle's release of its reactions "
+                             f"({RELEASE_TIME} s), got {self.release_time!r}",
+                             field="release_time")
+
+    def slip_tyre(self, vehicle: Vehicle) -> SlipTyre:
+        return replace(SlipTyre.from_options(self, vehicle), v_low=self.v_low)
+
+    def resolve(self, vehicle: Vehicle):
+        """The spec with what depends on the vehicle filled in (a one-line InputError if the
+        vehicle cannot run it), before anything is built."""
+        return replace(self, tyre=self.slip_tyre(vehicle))
+
+    def resolved_tyre(self) -> SlipTyre:
+        if self.tyre is None:
+            raise RuntimeError(f"{type(self).__name__} not resolved on a vehicle: call "
+                               "resolve(vehicle) first")
+        return self.tyre
+
+    @property
+    def solver(self) -> SolverSettings:
+        return self.resolved_tyre().solver(self.newton)
+
+    @property
+    def ramp_start(self) -> float:
+        return self.gravity_time + self.release_time
+
+    @property
+    def hold_end(self) -> float:
+        return self.ramp_start + self.ramp_time + self.hold_time
+
+    def cruise(self) -> float:
+        """The speed ramped to and held (m/s)."""
+        return self.speed
+
+    def speed_at(self, t: float) -> float:
+        return self.cruise() * min(1.0, max(0.0, (t - self.ramp_start) / self.ramp_time))
+
+    def target_accel(self, t: float) -> float:
+        inside = self.ramp_start < t < self.ramp_start + self.ramp_time
+        return self.cruise() / self.ramp_time if inside else 0.0
+
+    def straight_speed(self, ds) -> float:
+        """Chassis speed at the end of the hold (m/s)."""
+        i = max(int(np.searchsorted(ds["time"].values, self.hold_end - 1e-9)) - 1, 0)
+        return float(np.linalg.norm(ds["chassis_v"].values[i, :2]))
+
+
+def check_fraction(options, name: str) -> None:
+    value = getattr(options, name)
+    if not (isinstance(value, (int, float)) and 0 <= value <= 1):
+        raise InputError(f"must be in 0..1, got {value!r}", field=name)
