@@ -50,6 +50,8 @@ def assert_same(a, b):
     np.testing.assert_allclose(a.basis.matrix, b.basis.matrix, rtol=0, atol=1e-12
                                * np.abs(a.basis.matrix).max())
     np.testing.assert_array_equal(a.condensed.K, b.condensed.K)
+    np.testing.assert_allclose(a.reduced_stiffness(), b.reduced_stiffness(), rtol=0,
+                               atol=1e-12 * np.abs(a.reduced_stiffness()).max())
     assert (a.condensed.M != b.condensed.M).nnz == 0
     assert (a.adjacency != b.adjacency).nnz == 0
     assert a.condensed.labels == b.condensed.labels
@@ -67,9 +69,75 @@ def test_second_call_loads_the_same_basis(cache_dir, monkeypatch):
         raise AssertionError("built although cached")
     monkeypatch.setattr(cache, "vehicle_reduction", no_build)
     second = reduce(box())
-    assert_same(first, second)
-    with pytest.raises(ValueError, match="cache"):
-        second.condensed.expand(np.zeros(second.condensed.n_dof))
+    assert second.stored_stiffness is not None and "c" not in second.condensed._memo
+    assert_same(first, second)                     # K3 formed from the chassis on demand
+    u = np.random.default_rng(1).standard_normal(second.condensed.n_dof)
+    np.testing.assert_allclose(second.condensed.expand(u), fresh.condensed.expand(u),
+                               rtol=1e-12, atol=0)
+
+
+def test_file_holds_no_dense_stiffness(cache_dir):
+    """The file is the basis and small arrays (~3 n m numbers), not the (3n)^2 condensed
+    stiffness it held before format 2; what it leaves out is made from the chassis."""
+    red = reduce(box())
+    (path,) = files(cache_dir)
+    n_dof, m = red.condensed.n_dof, red.basis.n_modes
+    with np.load(path) as z:
+        assert int(z["format"]) == cache.FORMAT == 2
+        sizes = {k: z[k].size for k in z.files}
+    assert max(sizes.values()) == sizes["basis"] == n_dof * m < n_dof ** 2
+    assert path.stat().st_size < 1.5 * 8 * n_dof * m + 50_000
+
+
+def test_sparse_condensation_matches_dense(cache_dir):
+    """The basis's sparse products and fixed-interface solves against the dense K3 (float64,
+    formed as before format 2), and the mode basis statically exact where it must be."""
+    red = vehicle_reduction(box(), PICKUPS, ROTATIONAL, 6, 1)
+    cm, psi = red.condensed, red.basis.matrix
+    K = cm.K
+    X = np.random.default_rng(2).standard_normal((cm.n_dof, 4))
+    np.testing.assert_allclose(cm.stiffness_product(X), K @ X, rtol=0,
+                               atol=1e-10 * np.abs(K @ X).max())
+    b = (3 * red.basis.interface_nodes[:, None] + np.arange(3)).ravel()
+    inner = np.setdiff1d(np.arange(cm.n_dof), b)
+    F = X[inner]
+    dense = np.linalg.solve(K[np.ix_(inner, inner)], F)
+    np.testing.assert_allclose(cm.fixed_solver(b)(F), dense, rtol=0,
+                               atol=1e-9 * np.abs(dense).max())
+    Kr = psi.T @ K @ psi                           # exudyn's own product, dense
+    np.testing.assert_allclose(red.reduced_stiffness(), Kr, rtol=0, atol=1e-10 * np.abs(Kr).max())
+    f = np.sqrt(np.abs(np.diag(Kr))) / (2 * np.pi)
+    np.testing.assert_allclose(f, red.basis.frequencies_hz, rtol=1e-8)
+
+
+def test_ffrf_interface_matches_exudyn(cache_dir):
+    """flexible.ffrf_interface (vectorised, stored Psi^T K Psi) gives every attribute exudyn's
+    constructor computes from the dense K3."""
+    pytest.importorskip("exudyn")
+    from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
+
+    from chassisfe.mbd.flexible import ffrf_interface
+
+    reduce(box())
+    red = reduce(box())                            # from the cache: stored Psi^T K Psi
+    cm = red.condensed
+    fem = FEMinterface()
+    fem.nodes = {"Position": cm.xyz.copy()}
+    fem.massMatrix, fem.stiffnessMatrix = cm.M.tocsr(), cm.K
+    fem.modeBasis = {"matrix": red.basis.matrix, "type": "HCBmodes"}
+    ref = ObjectFFRFreducedOrderInterface(fem)
+    ours = ffrf_interface(ObjectFFRFreducedOrderInterface(), red)
+    assert set(vars(ours)) == set(vars(ref))
+    # the mean-axis blocks (Phi_t^T M Psi, ...) are round-off: compare on the terms' scale
+    scale = np.abs(cm.M @ red.basis.matrix).max() * max(1.0, np.abs(cm.xyz).max())
+    for name, want in vars(ref).items():
+        got = getattr(ours, name)
+        if isinstance(want, np.ndarray):
+            assert got.shape == want.shape, name
+            np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-12 * max(
+                scale, np.abs(want).max()), err_msg=name)
+        else:
+            assert str(got) == str(want), name
 
 
 def test_changed_section_is_a_miss(cache_dir):
@@ -127,6 +195,7 @@ def test_second_vehicle_build_is_fast(cache_dir):
     t1 = time.perf_counter()
     second = build_vehicle_mbd(vehicle, MBDOptions())
     t2 = time.perf_counter()
-    assert len(files(cache_dir)) == 1
+    (path,) = files(cache_dir)
+    assert path.stat().st_size < 30e6
     assert_same(first.reduction, second.reduction)
     assert t2 - t1 < min(0.5 * (t1 - t0), 4.0), (t1 - t0, t2 - t1)

@@ -21,9 +21,17 @@ format differ, is logged and rebuilt. Only the newest :data:`KEEP` files are kep
 **Where.** ``$CHASSISFE_CACHE_DIR``, else ``$XDG_CACHE_HOME/chassisfe``, else
 ``~/.cache/chassisfe``; ``CHASSISFE_CACHE=0`` (or ``MBDOptions.cache=False``) switches it off.
 
-What is not stored: the condensed model's expansion to the 6-DOF FE displacements (a dense
-(n_rot, n_trans) matrix, as large as the stiffness, and unused by the multibody model), so a
-cached ``CondensedModel.expand`` raises; ``condense_rotations`` gives the full one.
+**What is stored** (format 2): what cannot be rebuilt cheaply, the mode basis (3n, m) in
+float64, and small arrays: node indices, labels and coordinates, the lumped mass (CSR), the
+frequencies, the interface nodes, the mesh graph, Psi^T K3 Psi (m, m; exudyn's reduced
+stiffness). 4.3 MB on the example (3837 x 129 basis) instead of 122 MB. Not stored: the
+dense condensed stiffness K3 (the (3n)^2 doubles of format 1) and the rotations' expansion;
+a cached ``CondensedModel`` makes their sparse parts from the chassis when something asks
+(``condensed.lazy_condensation``: ``K``, ``expand``, ``stiffness_product``), which the
+multibody build does not. Measured on the example and not adopted: a float32 basis (2.3 MB;
+frequencies of the reduced model within 4e-8, Psi^T M Psi within 5e-8 of I, but a hit would
+no longer give a miss's numbers to the last digit) and ``np.savez_compressed`` (3.4 MB
+instead of 4.3, 0.17 s more per write).
 """
 
 from __future__ import annotations
@@ -45,16 +53,15 @@ from . import condensed as _condensed
 from . import flexible as _flexible
 from . import modes as _modes
 from . import reduction as _reduction
-from .condensed import CondensedModel
+from .condensed import CondensedModel, lazy_condensation
 from .flexible import ChassisReduction
 from .modes import ModeBasis
 from .reduction import vehicle_reduction
 
 log = logging.getLogger(__name__)
 
-FORMAT = 1                     # bump when the stored layout changes
-KEEP = 4                       # newest cache files kept (each ~ (3 n)^2 doubles: 118 MB on the
-                               # example, so ~0.5 GB at most)
+FORMAT = 2                     # bump when the stored layout changes (2: no dense K3)
+KEEP = 4                       # newest cache files kept (each ~ 3 n m numbers, module docstring)
 ENV_DIR, ENV_SWITCH = "CHASSISFE_CACHE_DIR", "CHASSISFE_CACHE"
 _CODE = (_condensed, _modes, _reduction, _flexible, _coupling, _solvers)
 
@@ -159,7 +166,8 @@ def save_reduction(path: Path, key: str, red: ChassisReduction) -> None:
     M = cm.M.tocsr()
     arrays = {
         "key": np.array(key), "format": np.array(FORMAT),
-        "nodes": cm.nodes, "labels": np.array(cm.labels, dtype=str), "xyz": cm.xyz, "K": cm.K,
+        "nodes": cm.nodes, "labels": np.array(cm.labels, dtype=str), "xyz": cm.xyz,
+        "reduced_K": red.reduced_stiffness(),
         "M_data": M.data, "M_indices": M.indices, "M_indptr": M.indptr,
         "M_shape": np.array(M.shape),
         "basis": basis.matrix, "frequencies_hz": basis.frequencies_hz,
@@ -186,7 +194,7 @@ def load_reduction(path: Path, key: str, chassis: FEModel) -> ChassisReduction:
         if int(z["format"]) != FORMAT or str(z["key"]) != key:
             raise ValueError("stored key or format differs")
         labels = tuple(str(s) for s in z["labels"])
-        nodes, xyz, K = z["nodes"], z["xyz"], z["K"]
+        nodes, xyz, Kr = z["nodes"], z["xyz"], z["reduced_K"]
         n = len(nodes)
         M = sp.csr_matrix((z["M_data"], z["M_indices"], z["M_indptr"]),
                           shape=tuple(z["M_shape"]))
@@ -194,13 +202,15 @@ def load_reduction(path: Path, key: str, chassis: FEModel) -> ChassisReduction:
         A = sp.csr_matrix((np.ones(len(z["adj_indices"]), dtype=bool), z["adj_indices"],
                            z["adj_indptr"]), shape=tuple(z["adj_shape"]))
         interfaces = tuple(tuple(s.split("\x1f")) if s else () for s in map(str, z["interfaces"]))
-    if (len(labels) != n or xyz.shape != (n, 3) or K.shape != (3 * n, 3 * n)
-            or M.shape != K.shape or basis.matrix.shape[0] != 3 * n
-            or len(basis.frequencies_hz) != basis.matrix.shape[1] or A.shape != (n, n)
-            or not (np.all(np.isfinite(K)) and np.all(np.isfinite(basis.matrix)))):
+    m = basis.matrix.shape[1]
+    if (len(labels) != n or xyz.shape != (n, 3) or M.shape != (3 * n, 3 * n)
+            or basis.matrix.shape[0] != 3 * n or Kr.shape != (m, m)
+            or len(basis.frequencies_hz) != m or A.shape != (n, n)
+            or not (np.all(np.isfinite(Kr)) and np.all(np.isfinite(basis.matrix)))):
         raise ValueError("stored arrays are inconsistent")
-    cm = CondensedModel(nodes, labels, xyz, K, M, None, chassis.reduction())
-    return ChassisReduction(cm, basis, A, interfaces)
+    # the stiffness's sparse parts are made from the chassis if something asks for them
+    cm = CondensedModel(nodes, labels, xyz, M, lazy_condensation(chassis))
+    return ChassisReduction(cm, basis, A, interfaces, stored_stiffness=Kr)
 
 
 def _prune(folder: Path, keep: int = KEEP) -> None:

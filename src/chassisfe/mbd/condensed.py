@@ -16,7 +16,8 @@ rotary inertia is refused rather than silently approximated.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 import scipy.sparse as sp
@@ -32,18 +33,43 @@ class CondensedModel:
     """Stiffness and mass on 3 translations per kept node, node-major (x, y, z of node 0, ...).
 
     ``nodes`` are the FE node indices of the kept (mesh) nodes in order, ``labels`` their names.
-    ``K`` is dense: condensing the rotations of a connected frame couples every node with
-    every other (K_rr^-1 is full), so a sparse K3 would not be sparse. Memory is (3n)^2 doubles,
-    fine for a tube chassis of a few thousand nodes. ``M`` is sparse (diagonal for tube frames).
+    ``M`` is sparse (diagonal for tube frames). The stiffness is kept as its sparse parts
+    (:class:`Condensation`: K_tt, K_tr and one sparse factor of K_rr), made on first use:
+    condensing the rotations of a connected frame couples every node with every other
+    (K_rr^-1 is full), so K3 itself is dense, (3n)^2 doubles (118 MB on the example). The
+    basis needs only products K3 X and fixed-interface solves, both sparse
+    (:meth:`stiffness_product`, :meth:`fixed_solver`); :attr:`K` forms the dense K3 once, for
+    the analyses that want it (``analyses/condensed_solver.py``, ``free_free_modes``).
     """
 
     nodes: np.ndarray
     labels: tuple[str, ...]
     xyz: np.ndarray
-    K: np.ndarray
     M: sp.csr_matrix
-    _fe_to_full: sp.csr_matrix | None  # u3 (3n) -> reduced FE coordinates q (with rotations)
-    _reduction: object              # the FE model's Reduction (u = T q + g)
+    _source: Callable[[], "Condensation"]   # the FE model's condensation (made when first used)
+    _memo: dict = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def condensation(self) -> "Condensation":
+        if "c" not in self._memo:
+            self._memo["c"] = self._source()
+        return self._memo["c"]
+
+    @property
+    def K(self) -> np.ndarray:
+        """The dense condensed stiffness K3 (3n, 3n), formed on first use and kept."""
+        return self.condensation.dense()
+
+    def stiffness_product(self, X: np.ndarray) -> np.ndarray:
+        """K3 X without forming K3: K_tt X - K_tr K_rr^-1 K_rt X (sparse)."""
+        return self.condensation.product(X)
+
+    def fixed_solver(self, fixed: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+        """``solve(F)`` = K3_ii^-1 F for loads F on the DOFs not in ``fixed`` (condensed DOF
+        indices, ascending order of the rest), by one sparse factor of the FE stiffness with
+        those translations held (kept per ``fixed``): the Schur complement's inverse is the
+        translation block of the inverse, so no dense K3 is needed."""
+        return self.condensation.fixed_solver(fixed)
 
     @property
     def n_nodes(self) -> int:
@@ -82,23 +108,96 @@ class CondensedModel:
     def expand(self, u3: np.ndarray) -> np.ndarray:
         """Full 6-DOF FE displacements (rotations recovered) from 3-DOF displacements.
 
-        Valid for states with no load on the condensed (rotation) DOFs, which holds here. A
-        model loaded from the reduction cache (``mbd/cache.py``) has no expansion."""
-        if self._fe_to_full is None:
-            raise ValueError("this condensed model came from the reduction cache without its "
-                             "expansion: use condense_rotations(model) to expand displacements")
-        q = self._fe_to_full @ np.asarray(u3, dtype=float)
-        return self._reduction.expand(q)
+        Valid for states with no load on the condensed (rotation) DOFs, which holds here."""
+        return self.condensation.expand(np.asarray(u3, dtype=float))
 
 
-@one_blas_thread     # SuperLU's solve for thousands of columns: 1 s on one thread, 5-8 s on two
+class Condensation:
+    """K3 = K_tt - K_tr K_rr^-1 K_rt as its sparse parts (reduced FE coordinates q: ``t`` the
+    kept translations, ``r`` the condensed rest) and one SuperLU factor of K_rr."""
+
+    def __init__(self, K: sp.csr_matrix, t: np.ndarray, r: np.ndarray, reduction) -> None:
+        self.K_q, self.t, self.r, self.reduction = K, t, r, reduction
+        self.Ktt, self.Ktr = K[t][:, t].tocsr(), K[t][:, r].tocsr()
+        self.lu = None
+        if len(r):
+            try:
+                self.lu = factor_symmetric(K[r][:, r])      # K_rr is SPD: a symmetric ordering
+            except RuntimeError as exc:
+                raise SolverError(f"rotation stiffness K_rr is singular ({exc}): a node has no "
+                                  "bending/torsion restraint (a pin-jointed or hanging node?)"
+                                  ) from None
+        self._dense: np.ndarray | None = None
+        self._fixed: dict[bytes, Callable] = {}
+
+    def rotations(self, U: np.ndarray) -> np.ndarray:
+        """q_r = -K_rr^-1 K_rt U for translations U (n_t,) or (n_t, k)."""
+        if self.lu is None:
+            return np.zeros((0,) + U.shape[1:])
+        return -self.lu.solve(np.asarray(self.Ktr.T @ U, dtype=float))
+
+    def product(self, U: np.ndarray) -> np.ndarray:
+        return self.Ktt @ U + self.Ktr @ self.rotations(U)
+
+    @one_blas_thread  # SuperLU's solve for thousands of columns: 1 s on one thread, 5-8 s on two
+    def dense(self) -> np.ndarray:
+        if self._dense is None:
+            K3 = self.Ktt.toarray()
+            if self.lu is not None:
+                K3 -= self.Ktr @ self.lu.solve(self.Ktr.T.toarray())   # K_rr^-1 K_rt, dense
+            self._dense = 0.5 * (K3 + K3.T)                            # symmetric to round-off
+        return self._dense
+
+    def expand(self, u3: np.ndarray) -> np.ndarray:
+        q = np.zeros(self.K_q.shape[0])
+        q[self.t] = u3
+        q[self.r] = self.rotations(u3)
+        return self.reduction.expand(q)
+
+    def fixed_solver(self, fixed: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+        fixed = np.unique(np.asarray(fixed, dtype=np.int64))
+        key = fixed.tobytes()
+        if key not in self._fixed:
+            n_q = self.K_q.shape[0]
+            held = np.zeros(n_q, dtype=bool)
+            held[self.t[fixed]] = True
+            free = np.flatnonzero(~held)
+            where = np.full(n_q, -1)
+            where[free] = np.arange(len(free))
+            loaded = where[np.delete(self.t, fixed)]          # the inner translations
+            try:
+                lu = factor_symmetric(self.K_q[free][:, free])
+            except RuntimeError as exc:
+                raise SolverError(f"the chassis with its interface held is singular ({exc})"
+                                  ) from None
+
+            def solve(F: np.ndarray) -> np.ndarray:
+                rhs = np.zeros((len(free),) + F.shape[1:])
+                rhs[loaded] = F
+                return lu.solve(rhs)[loaded]
+            self._fixed[key] = solve
+        return self._fixed[key]
+
+
 def condense_rotations(model: FEModel) -> CondensedModel:
     """Condense an FE model (beams, springs, masses; constraints applied) onto 3 DOF per node.
 
-    The Schur complement is formed with one sparse factorisation of K_rr (SuperLU through
-    scipy, symmetric ordering: ``fe.solvers.factor_symmetric``) and one solve for all the
-    right-hand sides; the translational mass is the model's lumped mass.
+    The stiffness is kept as the Schur complement's sparse parts with one sparse factor of
+    K_rr (SuperLU through scipy, symmetric ordering: ``fe.solvers.factor_symmetric``;
+    :class:`Condensation`), formed here; the translational mass is the model's lumped mass.
     """
+    c, M, kept_nodes = _split(model)
+    labels = tuple(model.labels[i] for i in kept_nodes)
+    return CondensedModel(kept_nodes, labels, model.xyz[kept_nodes].copy(),
+                          M[c.t][:, c.t].tocsr(), lambda: c)
+
+
+def lazy_condensation(model: FEModel) -> Callable[[], Condensation]:
+    """The condensation of ``model`` made when first asked for (a cached reduction's)."""
+    return lambda: _split(model)[0]
+
+
+def _split(model: FEModel) -> tuple[Condensation, sp.csr_matrix, np.ndarray]:
     red = model.reduction()
     if np.any(red.g):
         raise ValueError("the FE model prescribes non-zero displacements; condense the free model")
@@ -113,44 +212,7 @@ def condense_rotations(model: FEModel) -> CondensedModel:
     keep = is_trans & np.isin(node, kept_nodes)
     t, r = np.flatnonzero(keep), np.flatnonzero(~keep)
     _check_massless(M, r, masters, model)
-
-    Ktt, Ktr, Krr = K[t][:, t], K[t][:, r], K[r][:, r]
-    if len(r):
-        try:
-            lu = factor_symmetric(Krr)             # K_rr is SPD: a symmetric ordering
-        except RuntimeError as exc:
-            raise SolverError(f"rotation stiffness K_rr is singular ({exc}): a node has no "
-                              "bending/torsion restraint (a pin-jointed or hanging node?)"
-                              ) from None
-        X = lu.solve(Ktr.T.toarray())                       # K_rr^-1 K_rt, dense (n_r, n_t)
-        K3 = Ktt.toarray() - Ktr @ X
-    else:
-        X = np.zeros((0, len(t)))
-        K3 = Ktt.toarray()
-    K3 = 0.5 * (K3 + K3.T)                                  # symmetric up to round-off
-    M3 = M[t][:, t].tocsr()
-
-    to_q = _to_q(t, r, X, len(masters))
-    labels = tuple(model.labels[i] for i in kept_nodes)
-    return CondensedModel(kept_nodes, labels, model.xyz[kept_nodes].copy(), K3, M3, to_q, red)
-
-
-def _to_q(t: np.ndarray, r: np.ndarray, X: np.ndarray, n_q: int) -> sp.csr_matrix:
-    """u3 -> q: q_t = u3, q_r = -X u3 (rows of q in master order), written as CSR arrays
-    directly: X is dense, and a COO build would sort its n_r n_t entries."""
-    n_t = len(t)
-    length = np.zeros(n_q, dtype=np.int64)
-    length[t], length[r] = 1, n_t
-    indptr = np.concatenate([[0], np.cumsum(length)])
-    indptr = indptr.astype(np.int32 if indptr[-1] < 2**31 else np.int64)
-    indices = np.empty(indptr[-1], dtype=indptr.dtype)
-    data = np.empty(indptr[-1])
-    indices[indptr[t]], data[indptr[t]] = np.arange(n_t), 1.0
-    cols = np.arange(n_t)
-    for i, row in enumerate(r):                             # dense rows, one slice each
-        indices[indptr[row]:indptr[row + 1]] = cols
-        data[indptr[row]:indptr[row + 1]] = -X[i]
-    return sp.csr_matrix((data, indices, indptr), shape=(n_q, n_t))
+    return Condensation(K, t, r, red), M, kept_nodes
 
 
 def _check_massless(M: sp.csr_matrix, condensed: np.ndarray, masters: np.ndarray,

@@ -44,6 +44,14 @@ class ChassisReduction:
     basis: ModeBasis
     adjacency: sp.csr_matrix
     interfaces: tuple[tuple[str, ...], ...] = ()
+    stored_stiffness: np.ndarray | None = None     # Psi^T K3 Psi as the cache stored it
+
+    def reduced_stiffness(self) -> np.ndarray:
+        """Psi^T K3 Psi (m, m): the stored one, else by sparse products (no dense K3)."""
+        if self.stored_stiffness is not None:
+            return self.stored_stiffness
+        psi = self.basis.matrix
+        return psi.T @ self.condensed.stiffness_product(psi)
 
     def mesh_node(self, name: str) -> int:
         try:
@@ -199,6 +207,67 @@ class FlexibleChassis:
                                                  exu.OutputVariableType.Coordinates))
 
 
+def _skew(v: np.ndarray) -> np.ndarray:
+    """exudyn's ``ComputeSkewMatrix`` without its Python loop over nodes and columns: for v
+    (3n,) the (3n, 3) stacked node skew matrices, for v (3n, m) the (3n, 3m) ones."""
+    V = v.reshape(-1, 3, 1) if v.ndim == 1 else v.reshape(-1, 3, v.shape[1])
+    x, y, z = V[:, 0], V[:, 1], V[:, 2]
+    S = np.zeros((V.shape[0], 3, V.shape[2], 3))
+    S[:, 0, :, 1], S[:, 0, :, 2] = -z, y
+    S[:, 1, :, 0], S[:, 1, :, 2] = z, -x
+    S[:, 2, :, 0], S[:, 2, :, 1] = -y, x
+    return S.reshape(3 * V.shape[0], 3 * V.shape[2])
+
+
+def ffrf_interface(cms, reduction: ChassisReduction):
+    """Fill an empty exudyn ``ObjectFFRFreducedOrderInterface`` with what its constructor
+    computes from an ``FEMinterface`` (nodes, M, K, basis; exudyn 1.13 ``FEM.py``), the same
+    products written without its Python loops (``_skew``: 0.35 s of a 0.5 s constructor on
+    the example) and with Psi^T K3 Psi from ``reduction.reduced_stiffness`` (sparse, or the
+    cache's) instead of a product with a dense K3, rounded as exudyn rounds both reduced
+    matrices; tests/test_reduction_cache.py compares every attribute with exudyn's own."""
+    import exudyn as exu
+
+    cm, basis = reduction.condensed, reduction.basis
+    M = cm.M.tocsr()
+    psi = np.asarray(basis.matrix, dtype=float)
+    n = cm.n_nodes
+    cms.modeBasis = psi
+    cms.trigList, cms.postProcessingModes = [], {}
+    cms.massMatrixReduced = psi.T @ (M @ psi)
+    cms.stiffnessMatrixReduced = np.array(reduction.reduced_stiffness(), dtype=float)
+    for A in (cms.massMatrixReduced, cms.stiffnessMatrixReduced):   # exudyn's RoundMatrix
+        A[np.abs(A) < 1e-13 * np.abs(A).max()] = 0.0
+    cms.nModes, cms.nNodes, cms.dim3D = psi.shape[1], n, 3
+    cms.rigidBodyNodeType = exu.NodeType.RotationEulerParameters
+    cms.nODE2rot = 4
+    cms.nODE2rigid = cms.dim3D + cms.nODE2rot
+    cms.nODE2FFRFreduced = cms.nODE2rigid + cms.nModes
+    Phit = np.tile(np.eye(3), (n, 1))                        # (3n, 3) unit translations
+    MPhit = M @ Phit
+    PhitTM = MPhit.T
+    cms.xRef = cm.xyz.flatten()
+    xRefTilde = _skew(cms.xRef)
+    MxRefTilde = M @ xRefTilde
+    cms.inertiaLocal = xRefTilde.T @ MxRefTilde
+    cms.Mtt = PhitTM @ Phit
+    cms.totalMass = cms.Mtt[0, 0]
+    cms.PsiTilde = _skew(psi)
+    cms.chiU = 1.0 / cms.totalMass * (PhitTM @ cms.xRef)
+    cms.chiUtilde = _skew(cms.chiU)
+    MPsi, MPsiTilde = M @ psi, M @ cms.PsiTilde
+    cms.mPsiTildePsi = cms.PsiTilde.T @ MPsi
+    cms.mPsiTildePsiTilde = cms.PsiTilde.T @ MPsiTilde
+    cms.mPhitTPsi = Phit.T @ MPsi
+    cms.mPhitTPsiTilde = Phit.T @ MPsiTilde
+    cms.mXRefTildePsi = xRefTilde.T @ MPsi
+    cms.mXRefTildePsiTilde = xRefTilde.T @ MPsiTilde
+    cms.massMatrixFFRFreduced = np.zeros((cms.nODE2FFRFreduced, cms.nODE2FFRFreduced))
+    cms.massMatrixFFRFreduced[0:3, 0:3] = cms.Mtt
+    cms.massMatrixFFRFreduced[cms.nODE2rigid:, cms.nODE2rigid:] = cms.massMatrixReduced
+    return cms
+
+
 def add_flexible_chassis(mbs, reduction: ChassisReduction, gravity=GRAVITY_SAE,
                          position=(0.0, 0.0, 0.0), velocity=(0.0, 0.0, 0.0),
                          mass_damping: float = 0.0, stiffness_damping: float = 0.0,
@@ -212,18 +281,9 @@ def add_flexible_chassis(mbs, reduction: ChassisReduction, gravity=GRAVITY_SAE,
     The inertia terms are ``mbd.ffrf_terms.FFRFInertia`` (the same equations, as BLAS products)
     unless ``exudyn_inertia`` asks for exudyn's own.
     """
-    from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
+    from exudyn.FEM import ObjectFFRFreducedOrderInterface
 
-    cm, basis = reduction.condensed, reduction.basis
-    fem = FEMinterface()
-    fem.nodes = {"Position": cm.xyz.copy()}
-    fem.massMatrix = cm.M.tocsr()
-    # exudyn only forms Psi^T K Psi from it: the dense K is a BLAS product (0.1 s), a CSR copy
-    # of it (every entry non-zero) a sparse one of 15 M entries (1.2 s with the conversion)
-    fem.stiffnessMatrix = cm.K
-    fem.modeBasis = {"matrix": basis.matrix,
-                     "type": "NormalModes" if basis.kind == "normal" else "HCBmodes"}
-    cms = ObjectFFRFreducedOrderInterface(fem)
+    cms = ffrf_interface(ObjectFFRFreducedOrderInterface(), reduction)
     added = cms.AddObjectFFRFreducedOrder(
         mbs, positionRef=list(map(float, position)), initialVelocity=list(map(float, velocity)),
         massProportionalDamping=mass_damping, stiffnessProportionalDamping=stiffness_damping,

@@ -19,8 +19,14 @@ separates them out exactly (its 6 zero modes are the rigid fields, since K R = 0
 remaining columns are M-orthonormal and K-diagonal, which exudyn keeps sparse.
 
 The few lowest modes of the large (condensed, dense-stiffness) problems come from shift-invert
-Lanczos (``_lowest_modes``: ARPACK on one Cholesky factor) rather than a dense generalized
-``eigh``, which reduces the whole matrix to tridiagonal form for 20 of its thousands of modes.
+Lanczos (``_lowest_modes``) rather than a dense generalized ``eigh``, which reduces the whole
+matrix to tridiagonal form for 20 of its thousands of modes. The Craig-Bampton basis never
+forms the dense condensed stiffness: its solves are one sparse factor of the FE stiffness
+with the interface held (``CondensedModel.fixed_solver``: the Schur complement's inverse is the
+translation block of the inverse), its products K3 X sparse ones (``stiffness_product``). A
+dense Cholesky solve of the 3771 inner DOFs of the example read its 114 MB factor each time
+(19 ms; the cut-off rule's 3 Lanczos runs made 329 of them, 6.2 s); the sparse ones cost
+~1 ms.
 """
 
 from __future__ import annotations
@@ -70,7 +76,7 @@ def free_free_modes(cm: CondensedModel, n_modes: int) -> ModeBasis:
         # negative shift (1 Hz): K - sigma M is positive definite although K is singular
         sigma = -(2 * np.pi) ** 2
         cho = sla.cho_factor(cm.K - sigma * cm.M.toarray())
-        w2, phi = _lowest_modes(cm.M, k, cho, sigma)
+        w2, phi = _lowest_modes(cm.M, k, _cho_solver(cho), sigma)
     basis = _remove_rigid(cm, phi[:, N_RIGID:])
     return ModeBasis(basis, _frequencies(w2[N_RIGID:]), "normal", np.array([], dtype=int))
 
@@ -97,47 +103,50 @@ def craig_bampton_modes(cm: CondensedModel, interface_nodes, n_modes: int | None
     _require_non_collinear(cm.xyz[nodes])
     b = (3 * nodes[:, None] + np.arange(3)).ravel()
     inner = np.setdiff1d(np.arange(cm.n_dof), b)
-    K, M = cm.K, cm.M                              # M sparse (lumped)
-    Kii, Kib = K[np.ix_(inner, inner)], K[np.ix_(inner, b)]
+    M = cm.M                                       # M sparse (lumped)
     Mii = M[inner][:, inner]
     if n_modes is None and cutoff_hz is None:
         raise ValueError("give n_modes or cutoff_hz")
 
-    cho = sla.cho_factor(Kii)                      # fixed interface: positive definite
+    solve = cm.fixed_solver(b)                     # fixed interface: positive definite, sparse
     if n_modes is None:
-        phi = _modes_below(Kii, Mii, cho, (2 * np.pi * float(cutoff_hz)) ** 2)
+        phi = _modes_below(cm, inner, Mii, solve, (2 * np.pi * float(cutoff_hz)) ** 2)
     else:
         n_fixed = min(int(n_modes), len(inner))
         phi = np.zeros((len(inner), 0))
         if n_fixed and _use_dense(len(inner), n_fixed):
-            _, phi = sla.eigh(Kii, Mii.toarray(), subset_by_index=[0, n_fixed - 1])
+            _, phi = sla.eigh(cm.K[np.ix_(inner, inner)], Mii.toarray(),
+                              subset_by_index=[0, n_fixed - 1])
         elif n_fixed:                              # shift 0: K_ii is positive definite
-            _, phi = _lowest_modes(Mii, n_fixed, cho, 0.0)
+            _, phi = _lowest_modes(Mii, n_fixed, solve, 0.0)
+    unit = np.zeros((cm.n_dof, len(b)))
+    unit[b, np.arange(len(b))] = 1.0
     psi = np.zeros((cm.n_dof, len(b) + phi.shape[1]))
-    psi[b, np.arange(len(b))] = 1.0                # constraint modes: unit interface DOF,
-    psi[inner, :len(b)] = -sla.cho_solve(cho, Kib)  # interior in static equilibrium
+    psi[:, :len(b)] = unit                         # constraint modes: unit interface DOF,
+    psi[inner, :len(b)] = -solve(cm.stiffness_product(unit)[inner])  # interior in equilibrium
     psi[inner, len(b):] = phi                      # fixed-interface normal modes
     if inertia_modes:
-        extra_i = _inertia_load_modes(cm, cho, inner, Mii, phi)
+        extra_i = _inertia_load_modes(cm, solve, inner, Mii, phi)
         extra = np.zeros((cm.n_dof, extra_i.shape[1]))
         extra[inner] = extra_i
         psi = np.hstack([psi, extra])
 
     # reduced free-free problem in the CB space: 6 zero modes (the rigid fields) + elastic ones
-    Kr = psi.T @ K @ psi
+    Kr = psi.T @ cm.stiffness_product(psi)
     Mr = psi.T @ (M @ psi)
     w2, v = sla.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
     basis = _remove_rigid(cm, psi @ v[:, N_RIGID:])
     return ModeBasis(basis, _frequencies(w2[N_RIGID:]), "craig-bampton", nodes)
 
 
-def _inertia_load_modes(cm: CondensedModel, cho, inner: np.ndarray, Mii: np.ndarray,
+def _inertia_load_modes(cm: CondensedModel, solve, inner: np.ndarray, Mii: np.ndarray,
                         phi: np.ndarray) -> np.ndarray:
-    """Fixed-interface static responses K_ii^-1 (M R)_i to unit rigid-body accelerations,
-    M-orthogonalised against the kept fixed-interface modes ``phi`` and among themselves
-    (directions already in the span are dropped, so the reduced mass stays regular)."""
+    """Fixed-interface static responses K_ii^-1 (M R)_i (``solve``) to unit rigid-body
+    accelerations, M-orthogonalised against the kept fixed-interface modes ``phi`` and among
+    themselves (directions already in the span are dropped, so the reduced mass stays
+    regular)."""
     R = cm.rigid_body_fields(about=cm.centre_of_mass())
-    X = sla.cho_solve(cho, (cm.M @ R)[inner])
+    X = solve((cm.M @ R)[inner])
     X -= phi @ (phi.T @ (Mii @ X))
     X -= phi @ (phi.T @ (Mii @ X))                 # twice: classical Gram-Schmidt re-pass
     gram = X.T @ (Mii @ X)
@@ -146,16 +155,17 @@ def _inertia_load_modes(cm: CondensedModel, cho, inner: np.ndarray, Mii: np.ndar
     return X @ (v[:, keep] / np.sqrt(w[keep]))
 
 
-def _modes_below(Kii: np.ndarray, Mii, cho, w2_cut: float, first: int = 16) -> np.ndarray:
-    """The fixed-interface modes with w^2 <= ``w2_cut`` (``cho``: the factor of K_ii), by
-    Lanczos for ``first`` modes, doubled until one is above the cut-off."""
-    n = Kii.shape[0]
+def _modes_below(cm: CondensedModel, inner: np.ndarray, Mii, solve, w2_cut: float,
+                 first: int = 16) -> np.ndarray:
+    """The fixed-interface modes with w^2 <= ``w2_cut`` (``solve``: K_ii^-1), by Lanczos for
+    ``first`` modes, doubled until one is above the cut-off."""
+    n = len(inner)
     k = first
     while True:
         if _use_dense(n, k):
-            w2, phi = sla.eigh(Kii, Mii.toarray())
+            w2, phi = sla.eigh(cm.K[np.ix_(inner, inner)], Mii.toarray())
             break
-        w2, phi = _lowest_modes(Mii, k, cho, 0.0)
+        w2, phi = _lowest_modes(Mii, k, solve, 0.0)
         if w2[-1] > w2_cut:
             break
         k *= 2
@@ -169,12 +179,13 @@ def fixed_interface_frequencies(cm: CondensedModel, interface_nodes, n_modes: in
     nodes = np.unique(np.asarray(interface_nodes, dtype=int))
     b = (3 * nodes[:, None] + np.arange(3)).ravel()
     inner = np.setdiff1d(np.arange(cm.n_dof), b)
-    Kii, Mii = cm.K[np.ix_(inner, inner)], cm.M[inner][:, inner]
+    Mii = cm.M[inner][:, inner]
     k = min(int(n_modes), len(inner))
     if _use_dense(len(inner), k):
-        w2 = sla.eigh(Kii, Mii.toarray(), eigvals_only=True, subset_by_index=[0, k - 1])
+        w2 = sla.eigh(cm.K[np.ix_(inner, inner)], Mii.toarray(), eigvals_only=True,
+                      subset_by_index=[0, k - 1])
     else:
-        w2, _ = _lowest_modes(Mii, k, sla.cho_factor(Kii, overwrite_a=True), 0.0)
+        w2, _ = _lowest_modes(Mii, k, cm.fixed_solver(b), 0.0)
     return _frequencies(w2)
 
 
@@ -183,14 +194,19 @@ def _use_dense(n: int, k: int) -> bool:
     return n <= DENSE_BELOW or 3 * k >= n
 
 
-def _lowest_modes(M, k: int, cho, sigma: float) -> tuple[np.ndarray, np.ndarray]:
+def _cho_solver(cho):
+    """(K - sigma M)^-1 x through a dense Cholesky factor (``sla.cho_factor``); the factor was
+    checked when it was made: not again (a pass over n^2 numbers) per solve."""
+    return lambda x: sla.cho_solve(cho, x, check_finite=False)
+
+
+def _lowest_modes(M, k: int, solve, sigma: float) -> tuple[np.ndarray, np.ndarray]:
     """The ``k`` eigenpairs of K phi = w^2 M phi nearest ``sigma`` (below the lowest, so the
-    lowest ones), ascending, M-normalised, by shift-invert Lanczos with the Cholesky factor
-    ``cho`` of K - sigma M (``sla.cho_factor``)."""
+    lowest ones), ascending, M-normalised, by shift-invert Lanczos with ``solve`` x =
+    (K - sigma M)^-1 x (a sparse factor, ``CondensedModel.fixed_solver``, or
+    :func:`_cho_solver`)."""
     n = M.shape[0]
-    # the factor was checked when it was made: not again (a pass over n^2 numbers) per solve
-    opinv = spla.LinearOperator((n, n), matvec=lambda x: sla.cho_solve(cho, x, check_finite=False),
-                                dtype=float)
+    opinv = spla.LinearOperator((n, n), matvec=solve, dtype=float)
     # A is only used through OPinv in shift-invert mode
     a = spla.LinearOperator((n, n), matvec=lambda x: x, dtype=float)
     w2, phi = spla.eigsh(a, k=k, M=M, sigma=sigma, which="LM", OPinv=opinv, v0=start_vector(n))
@@ -216,8 +232,10 @@ def _remove_rigid(cm: CondensedModel, shapes: np.ndarray) -> np.ndarray:
 def _require_free(cm: CondensedModel) -> None:
     """The floating frame takes the rigid-body motion: the structure itself must be free."""
     R = cm.rigid_body_fields(about=cm.centre_of_mass())
-    scale = np.abs(cm.K).max() * np.abs(R).max() * np.sqrt(cm.n_dof)
-    if np.abs(cm.K @ R).max() > 1e-8 * scale:
+    # |K3| <= max diag K3 <= max |K_tt| (K3 is K_tt less a positive semi-definite part)
+    k_max = abs(cm.condensation.Ktt).max() if cm.n_dof else 0.0
+    scale = k_max * np.abs(R).max() * np.sqrt(cm.n_dof)
+    if np.abs(cm.stiffness_product(R)).max() > 1e-8 * scale:
         raise ValueError("the condensed chassis is supported (rigid-body motion strains it); "
                          "an FFRF body must be free-free: put supports in the multibody model")
 

@@ -93,14 +93,12 @@ def vehicle_reduction(chassis: FEModel, pickups, rotational=(), n_modes: int | N
                   + [force_patterns(red, p, rings) for p in (rotational if marker_forces else ())])
     b = (3 * red.basis.interface_nodes[:, None] + np.arange(3)).ravel()
     inner = np.setdiff1d(np.arange(cm.n_dof), b)
-    K, M = cm.K, cm.M
+    M = cm.M
     X = np.zeros_like(F)
-    # K[np.ix_] is a copy: factor it in place
-    X[inner] = sla.cho_solve(sla.cho_factor(K[np.ix_(inner, inner)], overwrite_a=True), F[inner],
-                             check_finite=False)
+    X[inner] = cm.fixed_solver(b)(F[inner])        # the Craig-Bampton basis's sparse factor
     psi = np.hstack([red.basis.matrix, X])
     psi = _drop_dependent(cm, psi)
-    Kr = psi.T @ K @ psi
+    Kr = psi.T @ cm.stiffness_product(psi)
     Mr = psi.T @ (M @ psi)
     w2, v = sla.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
     shapes = psi @ v
