@@ -41,6 +41,7 @@ import logging
 import os
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -152,6 +153,8 @@ def cached_vehicle_reduction(chassis: FEModel, pickups, rotational=(), n_modes: 
             log.warning("chassis reduction cache %s unreadable (%s: %s): rebuilding", path,
                         type(exc).__name__, exc)
     red = vehicle_reduction(*args)
+    # Psi^T K3 Psi once, for the file and for exudyn
+    red = replace(red, stored_stiffness=red.reduced_stiffness())
     try:
         save_reduction(path, key, red)
         _prune(path.parent)

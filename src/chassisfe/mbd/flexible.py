@@ -25,6 +25,7 @@ import scipy.sparse as sp
 
 from ..fe.dofs import DOFS_PER_NODE
 from ..fe.model import FEModel
+from ..fe.solvers import one_blas_thread
 from ..units import GRAVITY_SAE  # m/s^2, z down (the thesis used 9810 mm/s^2)
 from .condensed import CondensedModel, condense_rotations
 from .modes import ModeBasis, craig_bampton_modes, free_free_modes
@@ -219,6 +220,40 @@ def _skew(v: np.ndarray) -> np.ndarray:
     return S.reshape(3 * V.shape[0], 3 * V.shape[2])
 
 
+def _node_masses(M: sp.csr_matrix) -> np.ndarray | None:
+    """The node masses (n,) of a lumped mass matrix (diagonal, one mass for a node's three
+    translations), else None."""
+    d = M.diagonal()
+    w = d.reshape(-1, 3)
+    if abs(M - sp.diags(d)).sum() != 0 or np.any(w != w[:, :1]):
+        return None
+    return w[:, 0].copy()
+
+
+def _skew_mass_products(psi: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """PsiTilde^T M Psi (3m, m) and PsiTilde^T M PsiTilde (3m, 3m) for a lumped M (node
+    masses ``w``) from the six products C_ab = P_a^T W P_b (P_a: the a-components of the
+    columns, n x m), by S(u)^T v = v x u and S(u)^T S(v) = (u.v) I - v u^T: 6 m^2 n
+    multiply-adds instead of the dense product's 27 m^2 n (1.15 GFLOP on the example)."""
+    n, m = len(w), psi.shape[1]
+    P = psi.reshape(n, 3, m)
+    WP = w[:, None, None] * P
+    C = [[None] * 3 for _ in range(3)]
+    for a in range(3):
+        for b in range(a, 3):
+            C[a][b] = P[:, a].T @ WP[:, b]                # sum_n w_n psi[n, a, i] psi[n, b, j]
+            C[b][a] = C[a][b].T
+    G = C[0][0] + C[1][1] + C[2][2]                       # Psi^T M Psi
+    Y = np.empty((m, 3, m))                               # [i, a, j] = sum w (psi_j x psi_i)_a
+    Y[:, 0], Y[:, 1], Y[:, 2] = C[2][1] - C[1][2], C[0][2] - C[2][0], C[1][0] - C[0][1]
+    Z = np.empty((m, 3, m, 3))                            # [i, a, j, b] = G d_ab - C[b][a]
+    for a in range(3):
+        for b in range(3):
+            Z[:, a, :, b] = (G if a == b else 0.0) - C[b][a]
+    return Y.reshape(3 * m, m), Z.reshape(3 * m, 3 * m)
+
+
+@one_blas_thread                                   # dense products: see fe.solvers
 def ffrf_interface(cms, reduction: ChassisReduction):
     """Fill an empty exudyn ``ObjectFFRFreducedOrderInterface`` with what its constructor
     computes from an ``FEMinterface`` (nodes, M, K, basis; exudyn 1.13 ``FEM.py``), the same
@@ -256,8 +291,12 @@ def ffrf_interface(cms, reduction: ChassisReduction):
     cms.chiU = 1.0 / cms.totalMass * (PhitTM @ cms.xRef)
     cms.chiUtilde = _skew(cms.chiU)
     MPsi, MPsiTilde = M @ psi, M @ cms.PsiTilde
-    cms.mPsiTildePsi = cms.PsiTilde.T @ MPsi
-    cms.mPsiTildePsiTilde = cms.PsiTilde.T @ MPsiTilde
+    w = _node_masses(M)
+    if w is None:
+        cms.mPsiTildePsi = cms.PsiTilde.T @ MPsi
+        cms.mPsiTildePsiTilde = cms.PsiTilde.T @ MPsiTilde
+    else:
+        cms.mPsiTildePsi, cms.mPsiTildePsiTilde = _skew_mass_products(psi, w)
     cms.mPhitTPsi = Phit.T @ MPsi
     cms.mPhitTPsiTilde = Phit.T @ MPsiTilde
     cms.mXRefTildePsi = xRefTilde.T @ MPsi
