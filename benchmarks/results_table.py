@@ -32,9 +32,25 @@ def modal(r):
 
 def build(r):
     t = r["times_s"]
-    how = "reduction built" if r.get("reduction_built") else "cache hit"
-    out = (f"FE free-free modes {t['fe_free_free_modes']:.2f} s; multibody car "
-           f"{t['build_vehicle_mbd']:.2f} s ({how})")
+    if "cached_times_s" in r:                  # cold (an empty cache) and cached, one run
+        d = r["hit_vs_miss"]
+        out = (f"FE free-free modes {t['fe_free_free_modes']:.2f} s; multibody car cold "
+               f"**{t['build_vehicle_mbd']:.2f} s** (reduction "
+               f"{t.get('vehicle_reduction', 0.0):.2f} s), cached "
+               f"**{r['cached_times_s']['build_vehicle_mbd']:.2f} s**; cache file "
+               f"{sum(r['cache_files_mb']):.1f} MB; hit vs miss: basis {d['basis']:.0e}, "
+               f"frequencies {d['frequencies']:.0e}")
+    else:
+        how = "reduction built" if r.get("reduction_built") else "cache hit"
+        out = (f"FE free-free modes {t['fe_free_free_modes']:.2f} s; multibody car "
+               f"{t['build_vehicle_mbd']:.2f} s ({how})")
+    if "baseline" in r:
+        o, c = r["baseline"], r["current"]
+        out += (f"; fresh interpreters: old tree cold {o['cold_s']:.2f} s, cached "
+                f"{o['cached_s']:.2f} s ({sum(o['cache_files_mb']):.0f} MB) -> this tree "
+                f"{c['cold_s']:.2f} s, {c['cached_s']:.2f} s ({sum(c['cache_files_mb']):.1f} "
+                f"MB): **{o['cold_s'] / c['cold_s']:.1f}x**, "
+                f"**{o['cached_s'] / c['cached_s']:.1f}x**")
     if "blas" in r:
         b = r["blas"]
         out += (f"; Cholesky n = {b['n']}: 1 BLAS thread {min(b['one_thread_s']):.2f} s, 2 "
@@ -138,7 +154,11 @@ SPECS = {
                                          "CalculiX B32R at its 1 % mesh", modal),
     "build_speed_blas": ("`build_speed.py --blas`", "the model build's pieces; dense "
                          "Cholesky on 1 and 2 BLAS threads", "2 BLAS threads", build),
-    "build_speed": ("`build_speed.py`", "the model build's pieces", "-", build),
+    "build_speed": ("`build_speed.py`", "the model build's pieces, cold (empty cache) and "
+                    "cached", "the cold build", build),
+    "build_speed_baseline": ("`build_speed.py --baseline OLD_SRC`", "the same, and cold and "
+                             "cached builds of an older tree in fresh interpreters",
+                             "the older tree OLD_SRC", build),
     "bump_speed_quick_first_cache": ("`bump_speed.py --quick --first --cache`", "multibody "
                                      "car build: no cache, miss, hit", "no cache", bump),
     "bump_speed": ("`bump_speed.py --repeat 2`", "the whole Table 6.2 bump at the CLI's "
