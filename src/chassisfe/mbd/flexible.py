@@ -2,10 +2,11 @@
 
 Steps: condense the FE model's beam rotations (``condensed``), choose a mode basis without
 rigid-body content (``modes``: free-free normal modes, or Craig-Bampton with the suspension
-pickups as single-node interfaces), and hand nodes, M3, K3 and the basis to exudyn's
-``FEMinterface`` / ``ObjectFFRFreducedOrderInterface``, which compute the FFRF inertia
-invariants (Shabana, *Dynamics of Multibody Systems*, 4th ed., Ch. 5; Zwoelfer & Gerstmayr,
-Acta Mech. 2021) and add the body in its C++ form (no Python user functions).
+pickups as single-node interfaces), and fill exudyn's ``ObjectFFRFreducedOrderInterface``
+with the FFRF inertia invariants of nodes, M3 and the basis and with Psi^T K3 Psi
+(``ffrf_interface``: what its constructor computes, vectorised, without a dense K3; Shabana,
+*Dynamics of Multibody Systems*, 4th ed., Ch. 5; Zwoelfer & Gerstmayr, Acta Mech. 2021), which
+adds the body in its C++ form.
 
 Markers are created on demand and cached per node. Joints (algebraic constraints) on FFRF
 markers cost most of the step time of a full car (~75 % measured), so a model should ask only
