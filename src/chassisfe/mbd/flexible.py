@@ -2,10 +2,11 @@
 
 Steps: condense the FE model's beam rotations (``condensed``), choose a mode basis without
 rigid-body content (``modes``: free-free normal modes, or Craig-Bampton with the suspension
-pickups as single-node interfaces), and hand nodes, M3, K3 and the basis to exudyn's
-``FEMinterface`` / ``ObjectFFRFreducedOrderInterface``, which compute the FFRF inertia
-invariants (Shabana, *Dynamics of Multibody Systems*, 4th ed., Ch. 5; Zwoelfer & Gerstmayr,
-Acta Mech. 2021) and add the body in its C++ form (no Python user functions).
+pickups as single-node interfaces), and fill exudyn's ``ObjectFFRFreducedOrderInterface``
+with the FFRF inertia invariants of nodes, M3 and the basis and with Psi^T K3 Psi
+(``ffrf_interface``: what its constructor computes, vectorised, without a dense K3; Shabana,
+*Dynamics of Multibody Systems*, 4th ed., Ch. 5; Zwoelfer & Gerstmayr, Acta Mech. 2021), which
+adds the body in its C++ form.
 
 Markers are created on demand and cached per node. Joints (algebraic constraints) on FFRF
 markers cost most of the step time of a full car (~75 % measured), so a model should ask only
@@ -25,6 +26,7 @@ import scipy.sparse as sp
 
 from ..fe.dofs import DOFS_PER_NODE
 from ..fe.model import FEModel
+from ..fe.solvers import one_blas_thread
 from ..units import GRAVITY_SAE  # m/s^2, z down (the thesis used 9810 mm/s^2)
 from .condensed import CondensedModel, condense_rotations
 from .modes import ModeBasis, craig_bampton_modes, free_free_modes
@@ -44,6 +46,14 @@ class ChassisReduction:
     basis: ModeBasis
     adjacency: sp.csr_matrix
     interfaces: tuple[tuple[str, ...], ...] = ()
+    stored_stiffness: np.ndarray | None = None     # Psi^T K3 Psi as the cache stored it
+
+    def reduced_stiffness(self) -> np.ndarray:
+        """Psi^T K3 Psi (m, m): the stored one, else by sparse products (no dense K3)."""
+        if self.stored_stiffness is not None:
+            return self.stored_stiffness
+        psi = self.basis.matrix
+        return psi.T @ self.condensed.stiffness_product(psi)
 
     def mesh_node(self, name: str) -> int:
         try:
@@ -199,6 +209,105 @@ class FlexibleChassis:
                                                  exu.OutputVariableType.Coordinates))
 
 
+def _skew(v: np.ndarray) -> np.ndarray:
+    """exudyn's ``ComputeSkewMatrix`` without its Python loop over nodes and columns: for v
+    (3n,) the (3n, 3) stacked node skew matrices, for v (3n, m) the (3n, 3m) ones."""
+    V = v.reshape(-1, 3, 1) if v.ndim == 1 else v.reshape(-1, 3, v.shape[1])
+    x, y, z = V[:, 0], V[:, 1], V[:, 2]
+    S = np.zeros((V.shape[0], 3, V.shape[2], 3))
+    S[:, 0, :, 1], S[:, 0, :, 2] = -z, y
+    S[:, 1, :, 0], S[:, 1, :, 2] = z, -x
+    S[:, 2, :, 0], S[:, 2, :, 1] = -y, x
+    return S.reshape(3 * V.shape[0], 3 * V.shape[2])
+
+
+def _node_masses(M: sp.csr_matrix) -> np.ndarray | None:
+    """The node masses (n,) of a lumped mass matrix (diagonal, one mass for a node's three
+    translations), else None."""
+    d = M.diagonal()
+    w = d.reshape(-1, 3)
+    if abs(M - sp.diags(d)).sum() != 0 or np.any(w != w[:, :1]):
+        return None
+    return w[:, 0].copy()
+
+
+def _skew_mass_products(psi: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """PsiTilde^T M Psi (3m, m) and PsiTilde^T M PsiTilde (3m, 3m) for a lumped M (node
+    masses ``w``) from the six products C_ab = P_a^T W P_b (P_a: the a-components of the
+    columns, n x m), by S(u)^T v = v x u and S(u)^T S(v) = (u.v) I - v u^T: 6 m^2 n
+    multiply-adds instead of the dense product's 27 m^2 n (1.15 GFLOP on the example)."""
+    n, m = len(w), psi.shape[1]
+    P = psi.reshape(n, 3, m)
+    WP = w[:, None, None] * P
+    C = [[None] * 3 for _ in range(3)]
+    for a in range(3):
+        for b in range(a, 3):
+            C[a][b] = P[:, a].T @ WP[:, b]                # sum_n w_n psi[n, a, i] psi[n, b, j]
+            C[b][a] = C[a][b].T
+    G = C[0][0] + C[1][1] + C[2][2]                       # Psi^T M Psi
+    Y = np.empty((m, 3, m))                               # [i, a, j] = sum w (psi_j x psi_i)_a
+    Y[:, 0], Y[:, 1], Y[:, 2] = C[2][1] - C[1][2], C[0][2] - C[2][0], C[1][0] - C[0][1]
+    Z = np.empty((m, 3, m, 3))                            # [i, a, j, b] = G d_ab - C[b][a]
+    for a in range(3):
+        for b in range(3):
+            Z[:, a, :, b] = (G if a == b else 0.0) - C[b][a]
+    return Y.reshape(3 * m, m), Z.reshape(3 * m, 3 * m)
+
+
+@one_blas_thread                                   # dense products: see fe.solvers
+def ffrf_interface(cms, reduction: ChassisReduction):
+    """Fill an empty exudyn ``ObjectFFRFreducedOrderInterface`` with what its constructor
+    computes from an ``FEMinterface`` (nodes, M, K, basis; exudyn 1.13 ``FEM.py``), the same
+    products written without its Python loops (``_skew``: 0.35 s of a 0.5 s constructor on
+    the example) and with Psi^T K3 Psi from ``reduction.reduced_stiffness`` (sparse, or the
+    cache's) instead of a product with a dense K3, rounded as exudyn rounds both reduced
+    matrices; tests/test_reduction_cache.py compares every attribute with exudyn's own."""
+    import exudyn as exu
+
+    cm, basis = reduction.condensed, reduction.basis
+    M = cm.M.tocsr()
+    psi = np.asarray(basis.matrix, dtype=float)
+    n = cm.n_nodes
+    cms.modeBasis = psi
+    cms.trigList, cms.postProcessingModes = [], {}
+    cms.massMatrixReduced = psi.T @ (M @ psi)
+    cms.stiffnessMatrixReduced = np.array(reduction.reduced_stiffness(), dtype=float)
+    for A in (cms.massMatrixReduced, cms.stiffnessMatrixReduced):   # exudyn's RoundMatrix
+        A[np.abs(A) < 1e-13 * np.abs(A).max()] = 0.0
+    cms.nModes, cms.nNodes, cms.dim3D = psi.shape[1], n, 3
+    cms.rigidBodyNodeType = exu.NodeType.RotationEulerParameters
+    cms.nODE2rot = 4
+    cms.nODE2rigid = cms.dim3D + cms.nODE2rot
+    cms.nODE2FFRFreduced = cms.nODE2rigid + cms.nModes
+    Phit = np.tile(np.eye(3), (n, 1))                        # (3n, 3) unit translations
+    MPhit = M @ Phit
+    PhitTM = MPhit.T
+    cms.xRef = cm.xyz.flatten()
+    xRefTilde = _skew(cms.xRef)
+    MxRefTilde = M @ xRefTilde
+    cms.inertiaLocal = xRefTilde.T @ MxRefTilde
+    cms.Mtt = PhitTM @ Phit
+    cms.totalMass = cms.Mtt[0, 0]
+    cms.PsiTilde = _skew(psi)
+    cms.chiU = 1.0 / cms.totalMass * (PhitTM @ cms.xRef)
+    cms.chiUtilde = _skew(cms.chiU)
+    MPsi, MPsiTilde = M @ psi, M @ cms.PsiTilde
+    w = _node_masses(M)
+    if w is None:
+        cms.mPsiTildePsi = cms.PsiTilde.T @ MPsi
+        cms.mPsiTildePsiTilde = cms.PsiTilde.T @ MPsiTilde
+    else:
+        cms.mPsiTildePsi, cms.mPsiTildePsiTilde = _skew_mass_products(psi, w)
+    cms.mPhitTPsi = Phit.T @ MPsi
+    cms.mPhitTPsiTilde = Phit.T @ MPsiTilde
+    cms.mXRefTildePsi = xRefTilde.T @ MPsi
+    cms.mXRefTildePsiTilde = xRefTilde.T @ MPsiTilde
+    cms.massMatrixFFRFreduced = np.zeros((cms.nODE2FFRFreduced, cms.nODE2FFRFreduced))
+    cms.massMatrixFFRFreduced[0:3, 0:3] = cms.Mtt
+    cms.massMatrixFFRFreduced[cms.nODE2rigid:, cms.nODE2rigid:] = cms.massMatrixReduced
+    return cms
+
+
 def add_flexible_chassis(mbs, reduction: ChassisReduction, gravity=GRAVITY_SAE,
                          position=(0.0, 0.0, 0.0), velocity=(0.0, 0.0, 0.0),
                          mass_damping: float = 0.0, stiffness_damping: float = 0.0,
@@ -212,18 +321,9 @@ def add_flexible_chassis(mbs, reduction: ChassisReduction, gravity=GRAVITY_SAE,
     The inertia terms are ``mbd.ffrf_terms.FFRFInertia`` (the same equations, as BLAS products)
     unless ``exudyn_inertia`` asks for exudyn's own.
     """
-    from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
+    from exudyn.FEM import ObjectFFRFreducedOrderInterface
 
-    cm, basis = reduction.condensed, reduction.basis
-    fem = FEMinterface()
-    fem.nodes = {"Position": cm.xyz.copy()}
-    fem.massMatrix = cm.M.tocsr()
-    # exudyn only forms Psi^T K Psi from it: the dense K is a BLAS product (0.1 s), a CSR copy
-    # of it (every entry non-zero) a sparse one of 15 M entries (1.2 s with the conversion)
-    fem.stiffnessMatrix = cm.K
-    fem.modeBasis = {"matrix": basis.matrix,
-                     "type": "NormalModes" if basis.kind == "normal" else "HCBmodes"}
-    cms = ObjectFFRFreducedOrderInterface(fem)
+    cms = ffrf_interface(ObjectFFRFreducedOrderInterface(), reduction)
     added = cms.AddObjectFFRFreducedOrder(
         mbs, positionRef=list(map(float, position)), initialVelocity=list(map(float, velocity)),
         massProportionalDamping=mass_damping, stiffnessProportionalDamping=stiffness_damping,
