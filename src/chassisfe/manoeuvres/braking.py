@@ -99,7 +99,7 @@ class BrakingOptions(StraightLine):
 
     # --- the manoeuvre contract (manoeuvres/runner.py) --------------------------------------
     def prepare(self, vm: VehicleMBD, record: RunRecord) -> None:
-        wheels = prepare_wheels(vm, record, self.tyre)
+        wheels = prepare_wheels(vm, record, self.resolved_tyre())
         add_braking(vm, wheels, record, self.brake_start, self.cruise, self.decel, self.onset,
                     self.brakes, self.bias)
 
@@ -122,7 +122,7 @@ class BrakingOptions(StraightLine):
         out = {}
         for a, share in (("front", self.bias), ("rear", 1 - self.bias)):
             n = len(axles["corners"][a])
-            k, f = peak_slip_ratio(self.tyre.tyre, loads[a] / n)
+            k, f = peak_slip_ratio(self.resolved_tyre().tyre, loads[a] / n)
             out[a] = {"load_n": loads[a], "asked_n": share * axles["mass"] * self.decel,
                       "available_n": n * f, "peak_slip_ratio": -k}
         return out
@@ -130,7 +130,7 @@ class BrakingOptions(StraightLine):
     def variables(self, vm: VehicleMBD, record: RunRecord) -> dict[str, Variable]:
         t = record.recorder.times()
         out = turn_variables(vm, record, lambda t: 0.0)
-        out.update(contact_variables(vm, record, self.tyre, self.ramp_start))
+        out.update(contact_variables(vm, record, self.resolved_tyre(), self.ramp_start))
         out.update(brake_variables(vm, record, self, t))
         out.update(acceleration_variables(record))
         return out
@@ -155,7 +155,7 @@ class BrakingOptions(StraightLine):
                 "brake_start_s": self.brake_start, "brake_end_s": self.brake_end,
                 "steady_start_s": self.brake_start + self.onset + self.steady_delay,
                 "vehicle_mass_kg": float(record.extra.get("mass", np.nan)),
-                "tyre": self.tyre.name,
+                "tyre": self.resolved_tyre().name,
                 "tyre_forces": "SAE contact axes: x heading, y right, z down; road on tyre"}
 
     def summary(self, record: RunRecord) -> dict:

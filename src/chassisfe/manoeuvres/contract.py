@@ -96,11 +96,11 @@ class RunRecord:
     phase diverged or the run was interrupted (``stop`` says which), the histories up to
     there kept; ``extra``: what the manoeuvre noted while running (wheel radii, bodies)."""
 
-    manoeuvre: object
-    settle: SettleResult
+    manoeuvre: "Manoeuvre"
+    settle: SettleResult | None
     recorder: Recorder
     phases: list[Phase]
-    dataset: xr.Dataset | None = None
+    dataset: xr.Dataset = field(default_factory=xr.Dataset)    # empty until the run ends
     events: list[Event] = field(default_factory=list)
     wall_s: dict[str, float] = field(default_factory=dict)
     steps: int = 0

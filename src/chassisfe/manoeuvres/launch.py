@@ -95,17 +95,18 @@ class LaunchOptions(StraightLine):
 
     # --- the manoeuvre contract (manoeuvres/runner.py) --------------------------------------
     def prepare(self, vm: VehicleMBD, record: RunRecord) -> None:
-        wheels = prepare_wheels(vm, record, self.tyre)
+        tyre = self.resolved_tyre()
+        wheels = prepare_wheels(vm, record, tyre)
         rear = tuple(c.name for c in vm.fe.suspension.corners if c.axle == "rear")
-        drive = SlipRatioDrive(vm, wheels, rear, self.tyre.tyre, 0.1, self.tyre.v_low,
-                               self.max_torque, tau=self.slip_tau)
+        drive = SlipRatioDrive(vm, wheels, rear, tyre.tyre, 0.1, tyre.v_low, self.max_torque,
+                               tau=self.slip_tau)
         add_rear_drive(vm, wheels, drive, rear)
         record.extra.update(traction=drive, driven=rear)
 
     def phases(self, vm: VehicleMBD, record: RunRecord) -> list[Phase]:
         axles = static_axles(vm, record)
         rear = axles["corners"]["rear"]
-        kappa, _ = peak_slip_ratio(self.tyre.tyre, axles["load"]["rear"] / len(rear))
+        kappa, _ = peak_slip_ratio(self.resolved_tyre().tyre, axles["load"]["rear"] / len(rear))
         record.extra.update(axles=axles, kappa_peak=kappa)
         record.extra["traction"].kappa = kappa
 
@@ -118,7 +119,7 @@ class LaunchOptions(StraightLine):
 
     def variables(self, vm: VehicleMBD, record: RunRecord) -> dict[str, Variable]:
         out = turn_variables(vm, record, lambda t: 0.0)
-        out.update(contact_variables(vm, record, self.tyre, self.ramp_start))
+        out.update(contact_variables(vm, record, self.resolved_tyre(), self.ramp_start))
         out.update(acceleration_variables(record))
         return out
 
@@ -138,14 +139,14 @@ class LaunchOptions(StraightLine):
                 "hold_end_s": self.hold_end, "max_torque_n_m": self.max_torque,
                 "kappa_peak": float(record.extra.get("kappa_peak", np.nan)),
                 "vehicle_mass_kg": float(record.extra.get("mass", np.nan)),
-                "tyre": self.tyre.name,
+                "tyre": self.resolved_tyre().name,
                 "tyre_forces": "SAE contact axes: x heading, y right, z down; road on tyre"}
 
     def summary(self, record: RunRecord) -> dict:
         ds = record.dataset
         kappa = record.extra["kappa_peak"]
-        limit = traction_limit(self.tyre.tyre, record.extra["axles"], record.extra["wheels"],
-                               kappa)
+        limit = traction_limit(self.resolved_tyre().tyre, record.extra["axles"],
+                               record.extra["wheels"], kappa)
         out = {"start_speed_m_per_s": self.speed, "kappa_peak": kappa, "expected": limit}
         if not ds.sizes["time"]:
             return out

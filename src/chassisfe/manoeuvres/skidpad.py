@@ -127,7 +127,7 @@ class SkidpadOptions(StraightLine):
     def limit_speed(self, record: RunRecord) -> dict:
         """mu_y at the mean static wheel load (Magic Formula) and v = sqrt(f mu_y g R)."""
         loads = np.array(list(record.settle.vertical_load().values()))
-        mu = float(magic_formula(self.tyre.tyre, loads.mean(), 0.0, 0.0).mu_y)
+        mu = float(magic_formula(self.resolved_tyre().tyre, loads.mean(), 0.0, 0.0).mu_y)
         a = self.margin * mu * G
         return {"mu_y_static": mu, "mean_static_load_n": float(loads.mean()),
                 "target_lateral_acceleration_m_per_s2": a,
@@ -135,7 +135,7 @@ class SkidpadOptions(StraightLine):
 
     # --- the manoeuvre contract (manoeuvres/runner.py) --------------------------------------
     def prepare(self, vm: VehicleMBD, record: RunRecord) -> None:
-        wheels = prepare_wheels(vm, record, self.tyre)
+        wheels = prepare_wheels(vm, record, self.resolved_tyre())
         slope = float(np.interp(self.rack_travel, self.steer.rack, self.steer.delta)
                       / self.rack_travel)
         ctl = YawRateSteering(vm, lambda t: self.rack_travel * self.steer_ramp(t),
@@ -159,7 +159,7 @@ class SkidpadOptions(StraightLine):
         out["rack_input"] = Variable(("time",), out["rack_input"].values, "m",
                                      "rack travel as steered (feed-forward Eq. 6.4 and the "
                                      "yaw-rate controller)")
-        out.update(contact_variables(vm, record, self.tyre, self.ramp_start))
+        out.update(contact_variables(vm, record, self.resolved_tyre(), self.ramp_start))
         out.update(acceleration_variables(record))
         return out
 
@@ -185,7 +185,7 @@ class SkidpadOptions(StraightLine):
                 "lateral_acceleration_m_per_s2": self.cruise() ** 2 / self.radius,
                 "front_corners": " ".join(record.extra["front"]),
                 "vehicle_mass_kg": float(record.extra.get("mass", np.nan)),
-                "tyre": self.tyre.name,
+                "tyre": self.resolved_tyre().name,
                 "tyre_forces": "SAE contact axes: x heading, y right, z down; road on tyre"}
 
     def steady(self, ds, window=None) -> dict:
@@ -290,7 +290,7 @@ class BrakingInTurnOptions(SkidpadOptions):
         out = super().variables(vm, record)
         out.update(brake_variables(vm, record, self, record.recorder.times()))
         fz = np.maximum(out["tyre_fz"].values, 1e-9)
-        f = magic_formula(self.tyre.tyre, fz, 0.0, 0.0)
+        f = magic_formula(self.resolved_tyre().tyre, fz, 0.0, 0.0)
         use = np.hypot(out["tyre_fx"].values / (f.mu_x * fz),
                        out["tyre_fy"].values / (f.mu_y * fz))
         out["combined_slip_use"] = Variable(("time", "corner"), np.where(
