@@ -26,8 +26,9 @@ def register(app: typer.Typer) -> None:
                                          "RF, LR, RR; repeat for more): the single-wheel bump "
                                          "(kerb strike); all four by default"),
         modes: int | None = typer.Option(
-            None, help="fixed-interface chassis modes (Craig-Bampton); default: those below "
-            "1 / (25 h) for the smallest time step h (docs/multibody.md)"),
+            None, help="fixed-interface chassis modes (Craig-Bampton; the basis adds its "
+            "static-correction columns); default: those below 1 / (25 h) for the smallest "
+            "time step h (docs/multibody.md)"),
         order: int = typer.Option(2, help="chassis beam order: 1 (2-node) or 2 (3-node)"),
         elements: int = typer.Option(4, help="chassis elements per member"),
         no_occupants: bool = typer.Option(False, "--no-occupants",
@@ -95,6 +96,18 @@ def _run_with_progress(vehicle, options):
     return result
 
 
+def basis_line(columns: int, n_modes: int | None) -> str:
+    """The chassis basis as ``--modes`` counts it: ``n_modes`` fixed-interface modes (None:
+    the rule's) and the static-correction columns, ``columns`` in all (summary.json's
+    ``chassis_modes``: every column of the basis)."""
+    if n_modes is None:
+        return (f"chassis basis {columns} columns (the fixed-interface modes of the rule and "
+                "the static-correction columns)")
+    fixed = min(n_modes, columns)
+    return (f"chassis basis {columns} columns ({fixed} fixed-interface modes, --modes, and "
+            f"{columns - fixed} static-correction columns)")
+
+
 def _report(result, summary, out) -> None:
     s = summary
     wall = s["wall_s"]
@@ -103,8 +116,8 @@ def _report(result, summary, out) -> None:
                   f"{gravity:.3f} s gravity step (to t = {s['simulated_s'] + gravity:.3f} s) in "
                   f"{wall.get('dynamic_s', float('nan')):.1f} s "
                   f"(real-time factor {s['real_time_factor'] or float('nan'):.2f}; build "
-                  f"{wall.get('build_s', 0):.1f} s, settle {wall.get('settle_s', 0):.1f} s), "
-                  f"{s['chassis_modes']} chassis modes", highlight=False)
+                  f"{wall.get('build_s', 0):.1f} s, settle {wall.get('settle_s', 0):.1f} s); "
+                  + basis_line(s['chassis_modes'], result.options.n_modes), highlight=False)
     loads = s["settle"]["wheel_load_n"]
     err = max(abs(e) for e in s["settle"]["relative_error"].values())
     console.print("  gravity settle: wheel loads " + ", ".join(f"{c} {f:.1f} N"

@@ -28,14 +28,19 @@ def correlate(
                                   f"{', '.join(PARAMETERS)}, {TUBE}GROUP or "
                                   f"{TUBE}A-B; {', '.join(PRELOAD)} on a settle)"),
     max_evaluations: int = typer.Option(12, "--max-evaluations",
-                                        help="least-squares evaluations (multibody runs)"),
+                                        help="least-squares evaluations (each a run of the "
+                                             "model)"),
     ramp: float = typer.Option(None, help="time to reach the logged speed (s; default "
                                "0.3 for a bump, 0.5 for a turn, the manoeuvre's own else)"),
     hold: float = typer.Option(None, help="time at speed before the test (s; default 0.1 "
                                "for a bump, 0.3 else)"),
-    modes: int = typer.Option(10, help="fixed-interface chassis modes"),
-    order: int = typer.Option(1, help="chassis beam order"),
-    elements: int = typer.Option(2, help="chassis elements per member"),
+    # the multibody commands' one mesh (docs/cli.md): at 2 elements per member (the old
+    # default) the multibody car's first torsion mode is 30 % stiff (docs/loadcases.md)
+    modes: int | None = typer.Option(None, help="fixed-interface chassis modes; default: "
+                                     "those below 1 / (25 h) for the smallest time step h "
+                                     "(docs/multibody.md)"),
+    order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
+    elements: int = typer.Option(4, help="chassis elements per member"),
 ) -> None:
     """Recreate the logged test (a bump at the logged speed; a turn, skidpad or launch at the
     logged speed, steering and yaw; a static twist at the logged load; the car settled at

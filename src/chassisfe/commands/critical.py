@@ -8,13 +8,14 @@ from __future__ import annotations
 import math
 from pathlib import Path
 from types import SimpleNamespace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Optional
 
 import typer
 
 from ..io.outdir import check_target, staged_output
 from ..units import STANDARD_GRAVITY
 from ._common import command_line, console, exit_code, option_errors, say, step, user_errors
+from ._vocabulary import deprecated, renamed
 from .bump import _run_with_progress
 
 if TYPE_CHECKING:
@@ -27,7 +28,9 @@ OPTION_NAMES = {"ramp_time": "--ramp", "hold_time": "--hold", "n_modes": "--mode
 VEHICLE = typer.Argument(..., help="vehicle folder (vehicle.yaml, suspension.yaml, tyres)")
 # the options every critical manoeuvre shares (one declaration each, used as defaults)
 VARIANT = typer.Option("base", help="chassis variant")
-MODES = typer.Option(20, help="fixed-interface chassis modes")
+MODES = typer.Option(None, help="fixed-interface chassis modes (Craig-Bampton; the basis "
+                     "adds its static-correction columns); default: those below 1 / (25 h) "
+                     "for the smallest time step h (docs/multibody.md)")
 ORDER = typer.Option(2, help="chassis beam order: 1 or 2")
 ELEMENTS = typer.Option(4, help="chassis elements per member")
 NO_OCCUPANTS = typer.Option(False, "--no-occupants", help="leave the driver and engine out")
@@ -100,7 +103,7 @@ def register(app: typer.Typer) -> None:
                                         "(m/s, >= 1)"),
         ramp: float = typer.Option(2.0, help="time to reach the speed (s)"),
         hold: float = typer.Option(0.3, help="time at speed before braking (s)"),
-        modes: int = MODES,
+        modes: Optional[int] = MODES,
         order: int = ORDER,
         elements: int = ELEMENTS,
         no_occupants: bool = NO_OCCUPANTS,
@@ -120,20 +123,22 @@ def register(app: typer.Typer) -> None:
         out: Path = typer.Option(Path("out/launch"), "--out", help="output folder"),
         variant: str = VARIANT,
         speed: float = typer.Option(3.0, help="speed where the launch starts (m/s)"),
-        time: float = typer.Option(1.5, "--time", help="launch time (s)"),
+        launch_time: float = typer.Option(1.5, "--launch-time", help="launch time (s)"),
+        time: Optional[float] = deprecated("--time", "--launch-time"),
         max_torque: float = typer.Option(1500.0, "--max-torque", help="drive torque limit "
                                          "at the rear wheels (N m)"),
         ramp: float = typer.Option(1.0, help="time to reach the start speed (s)"),
         hold: float = typer.Option(0.3, help="time at the start speed (s)"),
-        modes: int = MODES,
+        modes: Optional[int] = MODES,
         order: int = ORDER,
         elements: int = ELEMENTS,
         no_occupants: bool = NO_OCCUPANTS,
     ):
         """The launch at the rear tyres' traction limit: a slip-ratio controller holds the
         rear slip at the Magic Formula's peak. Events: front wheel lift, torque limit."""
+        launch_time = renamed(launch_time, time, "--launch-time", "--time", 1.5)
         _execute(example, variant, no_occupants, out, lambda analysis: analysis.LaunchOptions(
-            speed=speed, launch_time=time, max_torque=max_torque, ramp_time=ramp,
+            speed=speed, launch_time=launch_time, max_torque=max_torque, ramp_time=ramp,
             hold_time=hold, n_modes=modes, mesh=_mesh(order, elements)), "launch",
             lambda s: f"steady acceleration {_fmt(s.get('steady_acceleration_g'), ' g')} "
                       f"(expected {s['expected']['acceleration_m_per_s2'] / G:.3f} g), rear "
@@ -142,8 +147,11 @@ def register(app: typer.Typer) -> None:
 
     def skidpad_options(cls, radius, direction, speed, margin, angle, ramp, hold, modes, order,
                         elements, **more):
-        return cls(radius=radius, direction=direction, auto_speed=speed is None,
-                   speed=speed or 10.0, margin=margin, angle=math.radians(angle), ramp_time=ramp,
+        if angle is not None:                  # degrees on the command line; None: the spec's
+            more["angle"] = math.radians(angle)
+        if speed is not None:                  # None: sqrt(margin mu_y g R), the spec's default
+            more.update(speed=speed, auto_speed=False)
+        return cls(radius=radius, direction=direction, margin=margin, ramp_time=ramp,
                    hold_time=hold, n_modes=modes, mesh=_mesh(order, elements), **more)
 
     def lateral(s) -> str:
@@ -164,7 +172,7 @@ def register(app: typer.Typer) -> None:
         angle: float = typer.Option(70.0, help="yaw in the turn (deg, at most 80)"),
         ramp: float = typer.Option(2.0, help="time to reach the speed (s)"),
         hold: float = typer.Option(0.3, help="time at speed before steering (s)"),
-        modes: int = MODES,
+        modes: Optional[int] = MODES,
         order: int = ORDER,
         elements: int = ELEMENTS,
         no_occupants: bool = NO_OCCUPANTS,
@@ -191,7 +199,7 @@ def register(app: typer.Typer) -> None:
         brake_time: float = typer.Option(0.4, "--brake-time", help="braking time (s)"),
         ramp: float = typer.Option(2.0, help="time to reach the speed (s)"),
         hold: float = typer.Option(0.3, help="time at speed before steering (s)"),
-        modes: int = MODES,
+        modes: Optional[int] = MODES,
         order: int = ORDER,
         elements: int = ELEMENTS,
         no_occupants: bool = NO_OCCUPANTS,
@@ -199,7 +207,7 @@ def register(app: typer.Typer) -> None:
         """Braking in a turn: the skidpad state, then braking at a target deceleration while
         the steering controller holds the radius. Events: combined slip, wheel lock, lift."""
         _execute(example, variant, no_occupants, out, lambda analysis: skidpad_options(
-            analysis.BrakingInTurnOptions, radius, direction, speed, margin, 80.0, ramp, hold,
+            analysis.BrakingInTurnOptions, radius, direction, speed, margin, None, ramp, hold,
             modes, order, elements, decel=decel_g * G, bias=bias,
             corner_time=corner_time, brake_time=brake_time), "turn_braking",
             lambda s: lateral(s) + f"; braking "

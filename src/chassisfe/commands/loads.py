@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Optional
 
 import typer
 
@@ -112,11 +112,17 @@ def register(app: typer.Typer) -> None:
         scheduler: str = typer.Option(None, help="address of an existing Dask scheduler, "
                                       "tcp://host:port (instead of the embedded "
                                       "LocalCluster)"),
-        mbd_order: int = typer.Option(1, help="multibody chassis beam order"),
-        # 4, not 2: at 2 the multibody car's first torsion mode on its suspension is 30 % above
-        # its FE twin's (42.4 against 32.6 Hz); at 4 within 0.1 % (tests/test_layouts.py)
+        # the multibody commands' one mesh (bump, turn, braking ...: the spec's MeshOptions(),
+        # 3-node x 4; docs/cli.md). 4, not 2: at 2 the multibody car's first torsion mode on
+        # its suspension is 30 % above its FE twin's (42.4 against 32.6 Hz); at 4 within
+        # 0.1 % (tests/test_layouts.py). 2-node beams saved 15 % of a short bump's CPU and
+        # moved its peak pickup loads by 0.1 %: not worth a second default
+        mbd_order: int = typer.Option(2, help="multibody chassis beam order: 1 or 2"),
         mbd_elements: int = typer.Option(4, help="multibody chassis elements per member"),
-        modes: int = typer.Option(20, help="fixed-interface chassis modes (multibody)"),
+        modes: Optional[int] = typer.Option(None, help="fixed-interface chassis modes "
+                                            "(multibody, every manoeuvre); default: each "
+                                            "manoeuvre's, those below 1 / (25 h) for its "
+                                            "smallest time step h (docs/multibody.md)"),
     ):
         """Design load cases of the chassis: quasi-static acceleration states through the FE
         suspension (weight transfer from its own static equilibrium), the loads on every
@@ -144,7 +150,8 @@ def register(app: typer.Typer) -> None:
             # built (manoeuvres/registry.py, analyses/cluster.py)
             with option_errors(MBD_OPTION_NAMES):
                 mbd_mesh = MeshOptions(order=mbd_order, elements_per_member=mbd_elements)
-            bounded(modes, "--modes", 1, MAX_MODES)
+            if modes is not None:
+                bounded(modes, "--modes", 1, MAX_MODES)
             check_workers(workers)
             if scheduler is not None:
                 check_scheduler(scheduler)

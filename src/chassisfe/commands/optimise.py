@@ -12,6 +12,7 @@ from ..errors import InputError
 from ..io.outdir import check_target, staged_output
 from ._common import (EXIT_INFEASIBLE, EXIT_TASKS_FAILED, command_line, console,
                       option_errors, print_error, step, user_errors)
+from ._vocabulary import deprecated, renamed
 
 
 def register(app: typer.Typer) -> None:
@@ -20,8 +21,9 @@ def register(app: typer.Typer) -> None:
         example: Path = typer.Argument(..., help="vehicle folder (vehicle.yaml)"),
         design: Path = typer.Option(None, "--design", help="design.yaml (default: the "
                                     "vehicle folder's)"),
-        loads: Path = typer.Option(None, "--loads", help="loadcases.yaml; default: the "
-                                   "quasi-static standard states"),
+        loads_file: Path = typer.Option(None, "--loads-file", help="loadcases.yaml; default: "
+                                        "the quasi-static standard states"),
+        loads: Path = deprecated("--loads", "--loads-file"),
         out: Path = typer.Option(Path("out/optimise"), "--out", help="output folder"),
         variant: str = typer.Option("base", help="chassis variant to start from"),
         generations: int = typer.Option(20, "--generations", help="NSGA-II generations "
@@ -31,7 +33,8 @@ def register(app: typer.Typer) -> None:
                                       "(default: an embedded LocalCluster)"),
         workers: int = typer.Option(2, "--workers", help="LocalCluster workers (1 to 4 "
                                     "per core)"),
-        maxiter: int = typer.Option(200, "--maxiter", help="SLSQP iterations"),
+        max_iterations: int = typer.Option(200, "--max-iterations", help="SLSQP iterations"),
+        maxiter: int = deprecated("--maxiter", "--max-iterations"),
         check: bool = typer.Option(True, "--check/--no-check", help="rerun twist, modal "
                                    "and strength on both cars at their default mesh"),
         discrete_seconds: float = typer.Option(None, "--discrete-seconds", help="cap on the "
@@ -42,8 +45,8 @@ def register(app: typer.Typer) -> None:
         refresh_manoeuvres: str = typer.Option("", "--refresh-manoeuvres", help="with "
                                                "--refresh-loads: also these manoeuvres' "
                                                "critical instants (e.g. bump,skidpad), run "
-                                               "on Dask on both cars (2-node beams x 4 per "
-                                               "member, 20 modes, as chassisfe loads)"),
+                                               "on Dask on both cars (at chassisfe "
+                                               "loads's defaults)"),
         accept_infeasible: bool = typer.Option(False, "--accept-infeasible", help="write "
                                                "the optimised variant even if the design "
                                                "misses a target (else none, exit code 4)"),
@@ -55,15 +58,16 @@ def register(app: typer.Typer) -> None:
         from ..analyses.loads import chassis_loads, quasi_static
         from ..analyses.design import esl, optimise
         from ..analyses.loads.study import check_tasks, make_tasks, model_overrides
-        from ..fe.mesh import MeshOptions
         from ..io.design_file import load_design
         from ..io.loadcases_file import load_loadcases
         from ..io.vehicle_folder import load_vehicle
         from ..report.optimise import write_optimise, write_refresh
 
         with user_errors():
+            loads = renamed(loads_file, loads, "--loads-file", "--loads")
+            maxiter = renamed(max_iterations, maxiter, "--max-iterations", "--maxiter", 200)
             check_target(out)
-            with option_errors({"pop_size": "--pop-size"}):
+            with option_errors({"pop_size": "--pop-size", "maxiter": "--max-iterations"}):
                 options = optimise.OptimiseOptions(maxiter=maxiter, pop_size=pop_size,
                                                    generations=generations,
                                                    scheduler=scheduler, workers=workers,
@@ -76,11 +80,12 @@ def register(app: typer.Typer) -> None:
             if names and not refresh_loads:
                 raise InputError("give --refresh-loads with it", field="--refresh-manoeuvres")
             with option_errors({"--manoeuvres": "--refresh-manoeuvres"}):
-                tasks = make_tasks(names, None, None, model_overrides(
-                    MeshOptions(order=1, elements_per_member=4), 20)) if names else []
+                # the multibody commands' one mesh and the mode rule (docs/cli.md)
+                tasks = make_tasks(names, None, None, model_overrides(None, None)) if names \
+                    else []
             if refresh_loads and loads is not None:
                 raise InputError("--refresh-loads recomputes the quasi-static cases: give no "
-                                 "--loads (refresh a manoeuvre file with chassisfe loads on "
+                                 "--loads-file (refresh a manoeuvre file with chassisfe loads on "
                                  "the written variant)", field="--refresh-loads")
             with step("reading the vehicle, the design and the load cases"):
                 vehicle = load_vehicle(example).with_variant(variant)

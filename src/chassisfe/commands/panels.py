@@ -16,6 +16,7 @@ from ..errors import InputError
 from ..io.outdir import staged_output
 from ..model.layup import DEFAULT_CORE_MATERIAL, DEFAULT_PLY_MATERIAL, DEFAULT_PLY_THICKNESS
 from ._common import bounded, command_line, say, step, user_errors
+from ._vocabulary import deprecated, renamed
 
 MM = 1e-3
 
@@ -43,8 +44,9 @@ def panel_study(
     modes: int = typer.Option(4, "--modes", help="number of modes"),
     element_size_mm: float = typer.Option(25.0, "--element-size-mm", help="shell size"),
     ply: str = typer.Option(DEFAULT_PLY_MATERIAL, "--ply", help="ply material"),
-    ply_thickness_mm: float = typer.Option(DEFAULT_PLY_THICKNESS / MM, "--ply-thickness-mm",
-                                           help="ply thickness"),
+    ply_thickness: float = typer.Option(DEFAULT_PLY_THICKNESS / MM, "--ply-thickness",
+                                        help="ply thickness (mm)"),
+    ply_thickness_mm: float = deprecated("--ply-thickness-mm", "--ply-thickness"),
     core: str = typer.Option(DEFAULT_CORE_MATERIAL, "--core", help="core material"),
     out: Path = typer.Option(..., "--out", help="output folder"),
 ) -> None:
@@ -56,6 +58,8 @@ def panel_study(
     from ..report.summary import write_json
 
     with user_errors():
+        ply_thickness_mm = renamed(ply_thickness, ply_thickness_mm, "--ply-thickness",
+                                   "--ply-thickness-mm", DEFAULT_PLY_THICKNESS / MM)
         bounded(modes, "--modes", 1, 100)
         options = PlateOptions(length_mm * MM, width_mm * MM, element_size_mm * MM, edges,
                                modes, ply, ply_thickness_mm * MM, core)

@@ -13,14 +13,17 @@ from ..io.outdir import check_target, staged_output
 from ._common import (
     abaqus_option, command_line, console, hardpoints_option, lines_option, load_any,
     material_option, nodes_option, select, stations_option, step, units_option, user_errors)
+from ._vocabulary import deprecated, renamed
 
 
 def register(app: typer.Typer) -> None:
     @app.command(name="strength")
     def strength_command(
         example: Optional[Path] = typer.Argument(None, help="vehicle folder (vehicle.yaml)"),
-        loads: Path = typer.Option(None, "--loads", help="loadcases.yaml (chassisfe loads or "
-                                   "by hand); default: the quasi-static standard states"),
+        loads_file: Path = typer.Option(None, "--loads-file", help="loadcases.yaml "
+                                        "(chassisfe loads or by hand); default: the "
+                                        "quasi-static standard states"),
+        loads: Optional[Path] = deprecated("--loads", "--loads-file"),
         out: Path = typer.Option(Path("out/strength"), "--out", help="output folder"),
         variant: str = typer.Option("base", help="chassis variant"),
         twist_force: float = typer.Option(600.0, "--twist-force", help="the Table 4.1 twist "
@@ -57,6 +60,7 @@ def register(app: typer.Typer) -> None:
         from ..report.strength import by_hand, write_strength
 
         with user_errors():
+            loads = renamed(loads_file, loads, "--loads-file", "--loads")
             if criterion not in CRITERIA:
                 raise InputError(f"unknown criterion {criterion!r} (one of "
                                  f"{', '.join(CRITERIA)})", field="--criterion")
@@ -71,7 +75,7 @@ def register(app: typer.Typer) -> None:
                     cases = [c.load_case for c in quasi_static.run(vehicle, mesh=mesh).cases]
                 else:     # a bare frame: no suspension for the standard states
                     cases = []
-                    console.print("  no suspension: only the twist case (give --loads for "
+                    console.print("  no suspension: only the twist case (give --loads-file for "
                                   "more)", highlight=False, markup=False)
                 cases = cases + [twist.twist_load_case(vehicle, twist_force)]
             with step(f"{len(cases)} load cases on the chassis by inertia relief"):
@@ -88,7 +92,7 @@ def register(app: typer.Typer) -> None:
             console.print(text, highlight=False, markup=False)
 
         if summary["minimum_reserve_factor"] is None:
-            say("  no strength (design) load cases: give --loads for them")
+            say("  no strength (design) load cases: give --loads-file for them")
         else:
             say(f"  minimum reserve factor {summary['minimum_reserve_factor']:.3f} (strength "
                 f"cases): {summary['critical_kind']} {summary['critical_member']} "

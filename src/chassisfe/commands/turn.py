@@ -10,7 +10,9 @@ import typer
 
 from ..errors import InputError
 from ..io.outdir import check_target, staged_output
+from ..units import STANDARD_GRAVITY as G
 from ._common import command_line, console, exit_code, option_errors, say, step, user_errors
+from ._vocabulary import deprecated, renamed
 from .bump import _run_with_progress
 
 #: TurnOptions fields and the options that set them
@@ -54,8 +56,10 @@ def register(app: typer.Typer) -> None:
                                  "force-driven, 7.2.1)"),
         mu: float = typer.Option(1.0, help="friction coefficient of the rolling tyre"),
         speed: float = typer.Option(11.176, help="speed (m/s)"),
-        radius: float = typer.Option(None, help="turn radius (m); or give --accel"),
-        accel: float = typer.Option(None, help="lateral acceleration (m/s^2): R = v^2/a"),
+        radius: float = typer.Option(None, help="turn radius (m); or give --lateral-g"),
+        lateral_g: float = typer.Option(None, "--lateral-g", help="lateral acceleration (g): "
+                                        "R = v^2 / (a g)"),
+        accel: float = deprecated("--accel", "--lateral-g", "in m/s^2"),
         angle: float = typer.Option(None, help="turn angle (deg); 90 on connector tyres, 60 "
                                     "on wheels (at most 80 there)"),
         direction: str = typer.Option("right", help="right or left"),
@@ -95,12 +99,15 @@ def register(app: typer.Typer) -> None:
 
         with user_errors():
             check_target(out)
-            if (radius is None) == (accel is None):
-                raise InputError("give one of --radius or --accel", field="radius")
-            if accel is not None:
-                if not accel > 0:
-                    raise InputError("--accel must be > 0", field="accel")
-                radius = speed ** 2 / accel
+            lateral = renamed(lateral_g, accel, "--lateral-g", "--accel",
+                              convert=lambda a: a / G)
+            if (radius is None) == (lateral is None):
+                raise InputError("give one of --radius or --lateral-g", field="--radius")
+            if lateral is not None:
+                if not lateral > 0:
+                    raise InputError(f"must be > 0, got {lateral:g}",
+                                     field="--lateral-g" if accel is None else "--accel")
+                radius = speed ** 2 / (accel if accel is not None else lateral * G)
             # checked (and the tyre's defaults filled in) before anything is read or built
             with option_errors(OPTION_NAMES):
                 options = analysis.TurnOptions(
@@ -116,7 +123,8 @@ def register(app: typer.Typer) -> None:
                     vehicle = vehicle.without_occupants()
             with step("steering input (Eq. 6.4)"):
                 rack = analysis.steering_input(vehicle, options)
-            console.print(f"  R = {radius:.3f} m, a = {speed ** 2 / radius:.3f} m/s^2, rack "
+            console.print(f"  R = {radius:.3f} m, a = {speed ** 2 / radius / G:.3f} g "
+                          f"({speed ** 2 / radius:.3f} m/s^2), rack "
                           f"{rack * 1e3:+.3f} mm", highlight=False)
             result = _run_with_progress(vehicle, options)
             with step(f"writing {out}"), staged_output(out) as stage:

@@ -14,13 +14,15 @@ from ..report.thesis import support
 from ._common import (
     abaqus_option, hardpoints_option, lines_option, load_any, material_option, nodes_option,
     option_errors, say, select, stations_option, step, units_option, user_errors)
+from ._vocabulary import deprecated, renamed
 
 if TYPE_CHECKING:
     import numpy as np
 
 
-def parse_loads(text: str) -> np.ndarray:
-    """``50:600:50`` (start:stop:step, inclusive) or ``50,100,600`` (N)."""
+def parse_loads(text: str, option: str = "--twist-force") -> np.ndarray:
+    """``50:600:50`` (start:stop:step, inclusive) or ``50,100,600`` (N); errors name
+    ``option`` (the spelling given)."""
     import numpy as np
 
     try:
@@ -30,10 +32,11 @@ def parse_loads(text: str) -> np.ndarray:
         else:
             loads = np.array([float(v) for v in text.split(",")])
     except ValueError:
-        raise InputError(f"use start:stop:step or a,b,c, got {text!r}", field="--loads") from None
+        raise InputError(f"use start:stop:step or a,b,c, got {text!r}",
+                         field=option) from None
     if len(loads) == 0 or len(loads) > 1000 or not np.all(np.isfinite(loads)) or np.any(
             loads <= 0):
-        raise InputError(f"1 to 1000 finite positive loads, got {text!r}", field="--loads")
+        raise InputError(f"1 to 1000 finite positive forces, got {text!r}", field=option)
     return loads
 
 
@@ -43,7 +46,10 @@ def register(app: typer.Typer) -> None:
         example: Optional[Path] = typer.Argument(None, help="vehicle folder (vehicle.yaml)"),
         out: Path = typer.Option(Path("out/twist"), "--out", help="output folder"),
         variant: str = typer.Option("base", help="chassis variant (base, rigid, ...)"),
-        loads: str = typer.Option("50:600:50", help="loads Fz in N: start:stop:step or a,b,c"),
+        twist_force: str = typer.Option("50:600:50", "--twist-force", help="the Table 4.1 "
+                                        "wheel-centre forces Fz of the twist cases (N): "
+                                        "start:stop:step or a,b,c"),
+        loads: Optional[str] = deprecated("--loads", "--twist-force"),
         compare: str = typer.Option("base,rigid", help="variants drawn beside it in the plots"),
         suspension: str = typer.Option("auto", help="corner model: connectors (the suspension, "
                                        "Table 4.1 exactly), spider (Riley's rigid suspension), "
@@ -66,7 +72,9 @@ def register(app: typer.Typer) -> None:
         from ..report.twist import write_twist
 
         with user_errors():
-            load_values = parse_loads(loads)
+            load_values = parse_loads(renamed(twist_force, loads, "--twist-force", "--loads",
+                                              "50:600:50"),
+                                      "--twist-force" if loads is None else "--loads")
             with option_errors():
                 mesh = MeshOptions(order=order, elements_per_member=elements)
             with step("reading the vehicle"):

@@ -132,7 +132,7 @@ def write_strength(stage: Path, result, vehicle, command: str = "") -> dict:
     low = result.minimum()
     head = (f"Minimum reserve factor over the strength cases: {low['reserve_factor']:.4g}, "
             f"{low['kind']} {low['member']} ({low['mode']}) in {low['case']!r}.\n"
-            if low else "No strength (design) load cases: give --loads.\n")
+            if low else "No strength (design) load cases: give --loads-file.\n")
     md = (f"# {result.vehicle} ({result.variant}): the lowest reserve factors\n\n{head}"
           + (f"\nNote: {note}\n" if note else "")
           + "\n## The 20 lowest in the strength cases\n\n" + _md_tables(design[:20]))
