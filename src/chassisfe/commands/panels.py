@@ -33,8 +33,8 @@ def _numbers(text: str, field: str) -> list[float]:
 
 
 def panel_study(
-    length_mm: float = typer.Option(600.0, "--length-mm", help="panel length (0 deg fibres)"),
-    width_mm: float = typer.Option(400.0, "--width-mm", help="panel width"),
+    length_mm: float = typer.Option(600.0, "--length-mm", help="panel length (mm; along the 0 deg fibres)"),
+    width_mm: float = typer.Option(400.0, "--width-mm", help="panel width (mm)"),
     layups: str = typer.Option(",".join(DEFAULT_LAYUPS), "--layups",
                                help="comma-separated symmetric layups, e.g. '[45/-45/0]_S'"),
     cores_mm: str = typer.Option(",".join(f"{c:g}" for c in DEFAULT_CORES_MM), "--cores-mm",
@@ -42,7 +42,7 @@ def panel_study(
     edges: str = typer.Option("simply-supported", "--edges",
                               help=f"edge support: {' or '.join(EDGES)}"),
     modes: int = typer.Option(4, "--modes", help="number of modes"),
-    element_size_mm: float = typer.Option(25.0, "--element-size-mm", help="shell size"),
+    element_size_mm: float = typer.Option(25.0, "--element-size-mm", help="shell size (mm)"),
     ply: str = typer.Option(DEFAULT_PLY_MATERIAL, "--ply", help="ply material"),
     ply_thickness: float = typer.Option(DEFAULT_PLY_THICKNESS / MM, "--ply-thickness",
                                         help="ply thickness (mm)"),
