@@ -33,7 +33,8 @@ def _numbers(text: str, field: str) -> list[float]:
 
 
 def panel_study(
-    length_mm: float = typer.Option(600.0, "--length-mm", help="panel length (mm; along the 0 deg fibres)"),
+    length_mm: float = typer.Option(600.0, "--length-mm",
+                                    help="panel length (mm; along the 0 deg fibres)"),
     width_mm: float = typer.Option(400.0, "--width-mm", help="panel width (mm)"),
     layups: str = typer.Option(",".join(DEFAULT_LAYUPS), "--layups",
                                help="comma-separated symmetric layups, e.g. '[45/-45/0]_S'"),
