@@ -220,16 +220,17 @@ def choose_exudyn_module(fast: bool) -> str:
     return "exudynCPPfast" if loaded or ("exudyn" not in sys.modules and fast) else "exudynCPP"
 
 
-def simulate(vehicle: Vehicle, options, progress=None) -> ManoeuvreResult:
+def simulate(vehicle: Vehicle, options, progress=None, build_progress=None) -> ManoeuvreResult:
     """Any manoeuvre's spec (its options) on ``vehicle``: resolved on the vehicle
     (``options.resolve(vehicle)``: a one-line InputError before anything is built), the
-    multibody vehicle built once (``mbd/vehicle.py``), the manoeuvre run on it with the
-    bulkheads' and pickups' histories, and the result (the spec kept with it)."""
+    multibody vehicle built once (``mbd/vehicle.py``; ``build_progress(stage, done, total)``
+    told of its stages), the manoeuvre run on it with the bulkheads' and pickups' histories
+    (``progress(t, total, phase)``), and the result (the spec kept with it)."""
     manoeuvre: Manoeuvre = options.resolve(vehicle)
     model = options.model()
     choose_exudyn_module(model.fast_module)
     t0 = time.perf_counter()
-    vm = build_vehicle_mbd(vehicle, model.mbd(smallest_step(manoeuvre)))
+    vm = build_vehicle_mbd(vehicle, model.mbd(smallest_step(manoeuvre)), build_progress)
     t_build = time.perf_counter() - t0
     log.info("multibody model of %s (%s) built in %.1f s", vehicle.name, vehicle.variant,
              t_build)

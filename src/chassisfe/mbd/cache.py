@@ -64,6 +64,7 @@ log = logging.getLogger(__name__)
 FORMAT = 2                     # bump when the stored layout changes (2: no dense K3)
 KEEP = 4                       # newest cache files kept (each ~ 3 n m numbers, module docstring)
 ENV_DIR, ENV_SWITCH = "CHASSISFE_CACHE_DIR", "CHASSISFE_CACHE"
+CACHED_STAGE = "mode basis from the cache"   # the build stage of a hit (mbd/vehicle.py)
 _CODE = (_condensed, _modes, _reduction, _flexible, _coupling, _solvers)
 
 
@@ -134,16 +135,20 @@ def reduction_key(chassis: FEModel, pickups, rotational=(), n_modes: int | None 
 
 def cached_vehicle_reduction(chassis: FEModel, pickups, rotational=(), n_modes: int | None = 20,
                              rings: int = 1, couplings=(), cutoff_hz: float | None = None,
-                             use_cache: bool = True, marker_forces: bool = False
-                             ) -> ChassisReduction:
-    """:func:`vehicle_reduction` through the disk cache (a miss builds and stores it)."""
+                             use_cache: bool = True, marker_forces: bool = False,
+                             progress=None) -> ChassisReduction:
+    """:func:`vehicle_reduction` through the disk cache (a miss builds and stores it);
+    ``progress(stage)`` is told when ``"condensation"`` and ``"mode basis"`` start (a miss) or
+    ``"mode basis from the cache"`` (a hit)."""
     args = (chassis, tuple(pickups), tuple(rotational), n_modes, rings, tuple(couplings),
             cutoff_hz, bool(marker_forces))
     if not (use_cache and cache_enabled()):
-        return vehicle_reduction(*args)
+        return vehicle_reduction(*args, progress=progress)
     key = reduction_key(*args)
     path = cache_dir() / f"reduction-{key[:32]}.npz"
     if path.exists():
+        if progress is not None:
+            progress(CACHED_STAGE)
         try:
             red = load_reduction(path, key, chassis)
             os.utime(path)                         # newest-used for the pruning
@@ -152,7 +157,7 @@ def cached_vehicle_reduction(chassis: FEModel, pickups, rotational=(), n_modes: 
         except Exception as exc:                   # any unreadable file is rebuilt
             log.warning("chassis reduction cache %s unreadable (%s: %s): rebuilding", path,
                         type(exc).__name__, exc)
-    red = vehicle_reduction(*args)
+    red = vehicle_reduction(*args, progress=progress)
     # Psi^T K3 Psi once, for the file and for exudyn
     red = replace(red, stored_stiffness=red.reduced_stiffness())
     try:

@@ -19,7 +19,7 @@ Axes are SAE (z down): gravity defaults to +9.81 m/s^2 along z.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 import scipy.sparse as sp
@@ -63,12 +63,17 @@ class ChassisReduction:
 
 
 def reduce_chassis(model: FEModel, interfaces: Sequence[Sequence[str]] | None = None,
-                   n_modes: int | None = 20, cutoff_hz: float | None = None
-                   ) -> ChassisReduction:
+                   n_modes: int | None = 20, cutoff_hz: float | None = None,
+                   progress: Callable[[str], None] | None = None) -> ChassisReduction:
     """Condense ``model`` and build its basis: Craig-Bampton on the union of the interface node
     sets (each pickup one node) with ``n_modes`` fixed-interface modes (``None``: those below
-    ``cutoff_hz``), or, without interfaces, the first ``n_modes`` free-free normal modes."""
+    ``cutoff_hz``), or, without interfaces, the first ``n_modes`` free-free normal modes.
+    ``progress(stage)`` is told when ``"condensation"`` and ``"mode basis"`` start."""
+    if progress is not None:
+        progress("condensation")
     cm = condense_rotations(model)
+    if progress is not None:
+        progress("mode basis")
     sets = tuple(tuple(s) for s in (interfaces or ()))
     if sets:
         names = [n for s in sets for n in s]

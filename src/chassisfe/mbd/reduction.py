@@ -77,14 +77,16 @@ def coupling_patterns(reduction: ChassisReduction, nodes, weights) -> np.ndarray
 @one_blas_thread                                   # dense factors: see fe.solvers
 def vehicle_reduction(chassis: FEModel, pickups, rotational=(), n_modes: int | None = 20,
                       rings: int = 1, couplings=(), cutoff_hz: float | None = None,
-                      marker_forces: bool = False) -> ChassisReduction:
+                      marker_forces: bool = False, progress=None) -> ChassisReduction:
     """Craig-Bampton basis on the ``pickups`` (each a single node) with ``n_modes``
     fixed-interface modes (``None``: every one below ``cutoff_hz``), inertia-relief modes,
     moment modes at the ``rotational`` pickups and coupling modes for each ``(nodes,
     weights)`` of ``couplings`` (see the module docstring); ``marker_forces``: also the
     force patterns of each rotational marker (a force there is spread over its nodes),
-    which with every load node an interface makes the basis statically complete."""
-    red = reduce_chassis(chassis, [[p] for p in pickups], n_modes, cutoff_hz)
+    which with every load node an interface makes the basis statically complete.
+    ``progress(stage)``: told when the condensation and the mode basis start
+    (``flexible.reduce_chassis``)."""
+    red = reduce_chassis(chassis, [[p] for p in pickups], n_modes, cutoff_hz, progress)
     if not len(rotational) and not len(couplings):
         return red
     cm = red.condensed
