@@ -108,14 +108,20 @@ class RefreshResult:
 
 
 def run(vehicle: Vehicle, design, options: optimise.OptimiseOptions,
-        cases: list[LoadCase] | None = None, manoeuvres: list[loads.Task] = ()
-        ) -> RefreshResult:
+        cases: list[LoadCase] | None = None, manoeuvres: list[loads.Task] = (),
+        progress=None) -> RefreshResult:
     """The loop of the module docstring on the quasi-static standard states (``cases``: the
-    hand-made car's, when already computed) and the critical instants of ``manoeuvres``."""
+    hand-made car's, when already computed) and the critical instants of ``manoeuvres``;
+    ``progress(iteration, maxiter, row)`` told of each SLSQP iteration of both optimisations
+    (``optimise.minimise``), ``row["pass"]`` 1 or 2."""
+    def told(n):
+        if progress is None:
+            return None
+        return lambda iteration, maxiter, row: progress(iteration, maxiter, {**row, "pass": n})
     cases = quasi_static_cases(vehicle) if cases is None else cases
     mbd_old = manoeuvre_cases(vehicle, list(manoeuvres), options.workers,
                               options.scheduler) if manoeuvres else []
-    first = optimise.run(vehicle, design, cases + mbd_old, options)
+    first = optimise.run(vehicle, design, cases + mbd_old, options, told(1))
     optimised = first.optimised_vehicle()
     refreshed = quasi_static_cases(optimised)
     change = load_change(cases, refreshed)
@@ -124,7 +130,7 @@ def run(vehicle: Vehicle, design, options: optimise.OptimiseOptions,
         mbd_new = manoeuvre_cases(optimised, list(manoeuvres), options.workers,
                                   options.scheduler)
         change["manoeuvres"] = envelope_change(mbd_old, mbd_new)
-    second = optimise.run(vehicle, design, refreshed + mbd_new, options)
+    second = optimise.run(vehicle, design, refreshed + mbd_new, options, told(2))
     second.timings["refresh_first_run_s"] = sum(v for k, v in first.timings.items()
                                                 if k.endswith("_s"))
     return RefreshResult(first, second, change)

@@ -56,9 +56,13 @@ class ContinuousResult:
     seconds: float
 
 
-def minimise(problem, maxiter: int = 200, ftol: float = 1e-6, record=None) -> ContinuousResult:
+def minimise(problem, maxiter: int = 200, ftol: float = 1e-6, record=None, progress=None
+             ) -> ContinuousResult:
     """SLSQP on ``problem`` (module docstring); ``record(x)`` -> dict adds a history row per
-    iteration."""
+    iteration; ``progress(iteration, maxiter, row)`` is called with each row (iteration 0 the
+    start) and, in it, ``worst_constraint`` (the problem's ``constraint_names()``, else
+    ``g[k]``) and ``worst_value``, the least normalised constraint (< 0: violated)."""
+    names = problem.constraint_names() if hasattr(problem, "constraint_names") else None
     scale = np.abs(np.asarray(problem.x0, float))
     scale[scale == 0] = 1.0
     cache: dict = {}
@@ -76,17 +80,21 @@ def minimise(problem, maxiter: int = 200, ftol: float = 1e-6, record=None) -> Co
     history = []
 
     def callback(z):
-        row = {"iteration": len(history) + 1, "evaluations": count[0]}
+        row = {"iteration": len(history), "evaluations": count[0]}   # 0: the start
         f, _, g, _ = get(z)
         row.update({"objective": float(f), "max_violation": float(max(0.0, -g.min()))})
         if record is not None:
             row.update(record(z * scale))
         history.append(row)
+        if progress is not None:
+            k = int(np.argmin(g))
+            name = names[k] if names is not None and k < len(names) else f"g[{k}]"
+            progress(row["iteration"], maxiter,
+                     {**row, "worst_constraint": name, "worst_value": float(g[k])})
 
     t0 = time.perf_counter()
     z0 = np.asarray(problem.x0, float) / scale
     callback(z0)
-    history[0]["iteration"] = 0
     res = minimize(lambda z: get(z)[0], z0, jac=lambda z: get(z)[1], method="SLSQP",
                    bounds=list(zip(problem.lower / scale, problem.upper / scale)),
                    constraints=[{"type": "ineq", "fun": lambda z: get(z)[2],
@@ -377,9 +385,10 @@ def _checks(vehicle: Vehicle, optimised: Vehicle, cases, design: Design) -> dict
     return out
 
 
-def run(vehicle: Vehicle, design: Design, cases, options: OptimiseOptions = OptimiseOptions()
-        ) -> OptimisationResult:
-    """Continuous SLSQP, discrete repair, and (``generations`` > 0) the NSGA-II front."""
+def run(vehicle: Vehicle, design: Design, cases, options: OptimiseOptions = OptimiseOptions(),
+        progress=None) -> OptimisationResult:
+    """Continuous SLSQP, discrete repair, and (``generations`` > 0) the NSGA-II front;
+    ``progress(iteration, maxiter, row)`` told of each SLSQP iteration (:func:`minimise`)."""
     timings = {}
     t0 = time.perf_counter()
     model = SizingModel(vehicle, design, cases)
@@ -395,7 +404,8 @@ def run(vehicle: Vehicle, design: Design, cases, options: OptimiseOptions = Opti
     targets = target_values(design, initial, rigid, suspension_hz)
     problem = ChassisProblem(model, targets)
     timings["setup_s"] = time.perf_counter() - t0
-    cont = minimise(problem, options.maxiter, options.ftol, record=problem.record)
+    cont = minimise(problem, options.maxiter, options.ftol, record=problem.record,
+                    progress=progress)
     timings["continuous_s"] = cont.seconds
     cont_eval = model.evaluate(cont.x, gradients=False)
     disc = discrete_repair(problem, cont.x, max_seconds=options.discrete_seconds)

@@ -171,14 +171,24 @@ def _residuals(cmp: Comparison, cmap: ChannelMap, scales: dict[str, float]) -> n
     return np.concatenate(parts)
 
 
+def evaluation_limit(n_parameters: int, max_nfev: int) -> int:
+    """The most runs one least-squares fit takes: ``max_nfev`` steps, each with its forward
+    differences (scipy does not count those in ``max_nfev``), one per parameter."""
+    return int(max_nfev) * (1 + int(n_parameters))
+
+
 def calibrate(vehicle: Vehicle, lg_series: dict[str, Series], cmap: ChannelMap,
               names: tuple[str, ...], options: CorrelateOptions, max_nfev: int = 12,
-              diff_step: float = 1e-2, xtol: float | None = None, progress=None
-              ) -> Calibration:
+              diff_step: float = 1e-2, xtol: float | None = None, progress=None,
+              on_evaluation=None) -> Calibration:
     """Fit ``names`` (module docstring); each evaluation is one recreated run (a multibody
     run, or a static solve for the twist and the settle). ``xtol``: stop when a step changes
     the ratios by less than that; None: 0.1 % for a manoeuvre (the multibody solver's own
-    accuracy), 1e-8 for the static tests (exact solves)."""
+    accuracy), 1e-8 for the static tests (exact solves). ``progress``: the manoeuvre's
+    (``run_test``); ``on_evaluation(n, limit, values, objective)`` told of each new run the
+    fit scores: its number, the most runs the fit may take (:func:`evaluation_limit`; more if
+    a moved lag asks for another fit), the parameters (SI) and the objective, half the sum of
+    the squared residuals."""
     if xtol is None:
         xtol = 1e-8 if cmap.test.kind in STATIC else 1e-3
     if not names or len(set(names)) != len(names):
@@ -202,16 +212,32 @@ def calibrate(vehicle: Vehicle, lg_series: dict[str, Series], cmap: ChannelMap,
             log.info("calibration run %d: %s", runs[0], ", ".join(
                 f"{n} {p:.6g}" for n, p in values.items()))
             cache[key] = run_test(v, lg_series, cmap, with_preload(options, values), progress)
+            numbers[key] = (runs[0], values)
         return cache[key]
+
+    numbers: dict[tuple, tuple[int, dict]] = {}
+    limit = [1 + evaluation_limit(len(names), max_nfev)]      # the nominal run, then a fit
+
+    def told(xx, r):
+        key = tuple(np.round(xx, 12))
+        if on_evaluation is not None and key in numbers:
+            n, values = numbers.pop(key)                      # each run told once
+            limit[0] = max(limit[0], n)
+            on_evaluation(n, limit[0], values, 0.5 * float(r @ r))
+        return r
 
     x = np.ones(len(names))    # p / p0 (an added one: 1 + (p - p0) / step): steps act on 1
     bounds = (np.where(added, -np.inf, 0.1), np.where(added, np.inf, 10.0))
     before = compare(lg_series, dataset(x), cmap)
     scales = {n: float(np.std(m)) or 1.0 for n, m in before.measured.items()}
     lag = before.lag
-    for _ in range(3):
+    for fits in range(3):
+        if fits:
+            limit[0] = runs[0] + evaluation_limit(len(names), max_nfev)
+
         def fun(xx, lag=lag):
-            return _residuals(compare(lg_series, dataset(xx), cmap, lag=lag), cmap, scales)
+            return told(xx, _residuals(compare(lg_series, dataset(xx), cmap, lag=lag), cmap,
+                                       scales))
         res = optimize.least_squares(fun, x, diff_step=diff_step, max_nfev=max_nfev,
                                      xtol=xtol, bounds=bounds)
         x = res.x
