@@ -199,6 +199,12 @@ def test_cli_optimise_small(tmp_path):
                                       "--no-check"])
     assert result.exit_code == 0, result.output
     summary = json.loads((out / "summary.json").read_text())
+    # a line per SLSQP iteration with the mass and the worst constraint (issue 27 item 6)
+    lines = [s.strip() for s in result.stderr.splitlines() if s.strip().startswith("SLSQP ")]
+    assert lines[0].startswith("SLSQP 0/8: ")
+    rows = (out / "history.csv").read_text().splitlines()[1:]
+    assert len(lines) == len(rows) and [r.split(",")[0] for r in rows[:2]] == ["0", "1"]
+    assert " kg, worst constraint " in lines[-1] and "left" in lines[-1]
     assert summary["discrete"]["feasible"]
     assert summary["discrete"]["mass_kg"] < summary["initial"]["mass_kg"]
     for name in ("gauges.csv", "history.csv", "convergence.png", "pareto.png", "pareto.csv",

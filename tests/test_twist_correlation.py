@@ -109,7 +109,14 @@ def test_correlate_command_on_the_twist(measurement, tmp_path):
                                    "--fit", "tube_stiffness:FRONT_FLOOR",
                                    "--fit", "tube_stiffness:REAR_SIDE"])
     assert res.exit_code == 0, res.output
+    print(res.stderr)
     summary = json.loads((out / "summary.json").read_text())
+    # a line per run of the fit (issue 27 item 6): its objective and parameters, plain text
+    runs = [line for line in res.stderr.splitlines() if "evaluation " in line]
+    assert len(runs) == summary["calibration"]["evaluations"]
+    assert runs[0].strip().startswith("evaluation 1 of at most 37: objective ")
+    assert "tube_stiffness:REAR_SIDE " in runs[-1] and " Pa" in runs[-1] and "left" in runs[-1]
+    assert "\x1b" not in res.stderr and "\r" not in res.stderr
     fitted = summary["calibration"]["parameters"]["tube_stiffness:FRONT_FLOOR"]
     assert fitted["units"] == "Pa"
     assert fitted["change_percent"] == pytest.approx(-10.0, abs=2.0)

@@ -76,23 +76,11 @@ def register(app: typer.Typer) -> None:
 
 
 def _run_with_progress(vehicle, options):
-    """The spec run on the vehicle (``manoeuvres.simulate``) with a bar in simulated time."""
-    from rich.progress import (BarColumn, Progress, TextColumn, TimeElapsedColumn,
-                               TimeRemainingColumn)
+    """The spec run on the vehicle with the build's stages and a bar in simulated time
+    (``commands/_progress.py``)."""
+    from ._progress import run_manoeuvre
 
-    # the model's time t, from 0 (the gravity step included); elapsed and remaining wall time
-    columns = (TextColumn("[bold]{task.description}"), BarColumn(),
-               TextColumn("t = {task.completed:.3f} / {task.total:.3f} s"),
-               TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn())
-    with Progress(*columns, console=console, transient=False) as bar:
-        task = bar.add_task("building the model", total=1.0)
-
-        def progress(t, total, phase):
-            bar.update(task, total=total, completed=t, description=phase)
-        from ..manoeuvres.simulate import simulate
-        result = simulate(vehicle, options, progress=progress)
-        bar.update(task, description="done")
-    return result
+    return run_manoeuvre(vehicle, options)
 
 
 def _report(result, summary, out) -> None:

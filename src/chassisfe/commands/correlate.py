@@ -56,6 +56,7 @@ def correlate(
     from ..report.correlation_page import build_correlation_page
     from ..report.datasets import save
     from ..report.summary import write_json
+    from ._progress import EvaluationLines
 
     with user_errors():
         check_target(out)
@@ -85,7 +86,8 @@ def correlate(
                 for name in fit:
                     parameter_value(vehicle, name)
                 cal = calibrate(vehicle, series, cmap, tuple(fit), options,
-                                max_nfev=max_evaluations)
+                                max_nfev=max_evaluations,
+                                on_evaluation=EvaluationLines("    "))
             comparisons = {"before": cal.before, "after": cal.after}
             ds = cal.run
         else:

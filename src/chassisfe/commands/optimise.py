@@ -60,6 +60,7 @@ def register(app: typer.Typer) -> None:
         from ..io.loadcases_file import load_loadcases
         from ..io.vehicle_folder import load_vehicle
         from ..report.optimise import write_optimise, write_refresh
+        from ._progress import IterationLines
 
         with user_errors():
             check_target(out)
@@ -94,17 +95,18 @@ def register(app: typer.Typer) -> None:
                         console.print(f"  warning: {loads}: {note}", highlight=False,
                                       markup=False)
                 check_tasks(vehicle, tasks)
+            iterations = IterationLines("    ")
             with step(f"optimising {len(spec.groups)} gauges and {len(spec.panel_groups)} "
                       f"layups under {len(cases) + 1} load cases"):
                 if refresh_loads:
                     try:
-                        loop = esl.run(vehicle, spec, options, cases, tasks)
+                        loop = esl.run(vehicle, spec, options, cases, tasks, iterations)
                     except esl.TaskFailed as exc:         # nothing written, exit code 3
                         print_error(f"--refresh-manoeuvres: {exc}")
                         raise typer.Exit(code=EXIT_TASKS_FAILED) from None
                     result = loop.second
                 else:
-                    result = optimise.run(vehicle, spec, cases, options)
+                    result = optimise.run(vehicle, spec, cases, options, iterations)
             variant_written = result.feasible or accept_infeasible
             with step(f"writing {out}"), staged_output(out) as stage:
                 summary = write_optimise(stage, result, command_line(), variant_written)
