@@ -109,7 +109,6 @@ def test_correlate_command_on_the_twist(measurement, tmp_path):
                                    "--fit", "tube_stiffness:FRONT_FLOOR",
                                    "--fit", "tube_stiffness:REAR_SIDE"])
     assert res.exit_code == 0, res.output
-    print(res.stderr)
     summary = json.loads((out / "summary.json").read_text())
     # a line per run of the fit (issue 27 item 6): its objective and parameters, plain text
     runs = [line for line in res.stderr.splitlines() if "evaluation " in line]
