@@ -202,3 +202,12 @@ def test_quiet_lines(plain):
     _progress.EvaluationLines()(1, 5, {"front_spring_rate": 1.0}, 1.0)
     _progress.BuildDisplay()("occupants", 0.3, 2.0)
     assert plain.getvalue() == ""
+
+
+def test_refresh_loads_passes_are_headed(plain):
+    show = _progress.IterationLines()
+    for n in (1, 2):
+        show(0, 3, {"mass_kg": 27.9, "max_violation": 0.0, "objective": 1.0, "pass": n})
+    lines = plain.getvalue().splitlines()
+    assert lines[0] == "  optimisation 1 of 2" and lines[2].startswith("  optimisation 2 of 2")
+    assert lines[3].startswith("  SLSQP 0/3: 27.900 kg, worst constraint ? +0 (feasible)")

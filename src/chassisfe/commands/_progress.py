@@ -165,7 +165,7 @@ def iteration_text(iteration: int, maxiter: int, row: dict, elapsed: float,
     0:04 elapsed, at most 3:10 left`` (``left`` None: the start, no rate yet)."""
     what = (f"{row['mass_kg']:.3f} kg" if "mass_kg" in row
             else f"objective {row['objective']:.6g}")
-    value = row.get("worst_value", -row.get("max_violation", 0.0))
+    value = row.get("worst_value", -row.get("max_violation", 0.0)) + 0.0   # no -0
     state = "feasible" if row.get("max_violation", 0.0) <= 1e-6 else "infeasible"
     worst = f"worst constraint {row.get('worst_constraint', '?')} {value:+.3g} ({state})"
     rf = (f", min RF {row['min_reserve_factor']:.3f}"
