@@ -309,7 +309,7 @@ def merged(phases: list[Phase]) -> list[Phase]:
     out = [phases[0]]
     for ph in phases[1:]:
         last = out[-1]
-        if abs(ph.step - last.step) < 1e-15 and set(ph.pinned) == set(last.pinned):
+        if abs(ph.step - last.step) < 1e-15 and set(ph.pinned or ()) == set(last.pinned or ()):
             out[-1] = Phase(f"{last.name}+{ph.name}" if ph.name not in last.name else last.name,
                             last.t0, ph.t1, ph.step, last.pinned)
         else:

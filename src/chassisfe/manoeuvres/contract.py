@@ -122,12 +122,21 @@ class RunRecord:
 
 
 class Manoeuvre(Protocol):
-    """What a manoeuvre defines (module docstring); the runner does everything else."""
+    """What a manoeuvre defines (module docstring); the runner does everything else. Its
+    four values are read-only here: a frozen spec's fields, class variables or properties
+    all satisfy them (mypy checks each spec against this, tests/typing_contracts.py)."""
 
-    name: str
-    gravity_time: float
-    load_steps: int
-    solver: SolverSettings
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def gravity_time(self) -> float: ...
+
+    @property
+    def load_steps(self) -> int: ...
+
+    @property
+    def solver(self) -> SolverSettings: ...
 
     def prepare(self, vm: VehicleMBD, record: RunRecord) -> None:
         """Add the manoeuvre's items and sensors (before the one ``Assemble``)."""

@@ -136,6 +136,8 @@ class ManoeuvreResult:
         r = self.record
         dyn = r.wall_s.get("dynamic_s", float("nan"))
         s = r.settle
+        if s is None:                     # the runner settles before anything else
+            raise RuntimeError("a run record without its gravity settle")
         out = {
             "vehicle": self.name, "variant": self.variant, "manoeuvre": r.manoeuvre.name,
             "completed": r.completed, "stop": r.stop or None,
@@ -215,7 +217,7 @@ def choose_exudyn_module(fast: bool) -> str:
     """Ask for exudyn's fast module before its first import (``sys.exudynFast``, exudyn's own
     switch); returns the module that is or will be loaded."""
     if "exudyn" not in sys.modules:
-        sys.exudynFast = bool(fast)
+        sys.exudynFast = bool(fast)  # type: ignore[attr-defined]
     loaded = [m for m in sys.modules if m.endswith("exudynCPPfast")]
     return "exudynCPPfast" if loaded or ("exudyn" not in sys.modules and fast) else "exudynCPP"
 

@@ -1,28 +1,30 @@
 """The tyre contract: connector, rolling and Magic Formula tyres behind one protocol.
 
-A :class:`TyreModel` says what it adds to the multibody vehicle (:meth:`~TyreModel.add`,
-before the one ``Assemble``; everything off), what happens when it takes over from the connector
-tyres the car settled on (:meth:`~TyreModel.switch_on`), and what it outputs per wheel
-(:meth:`~TyreModel.contact`: a :class:`~chassisfe.manoeuvres.tyres.wheels.ContactHistory` of forces
-in SAE
-contact axes, slips, rolling speed and contact point). ``TYRES`` is the registry: a name on the
-command line or in :class:`~chassisfe.manoeuvres.turn.TurnOptions` picks the class, and the class
-gives its turn's defaults and builds its turn manoeuvre (:meth:`~TyreModel.turn`).
+A :class:`TyreModel` declares its name, whether it rides on spinning wheels, whether the turn
+prescribes its wheel speeds, its turn's defaults and its friction, and builds itself from the
+options and the vehicle. A tyre on wheels (:class:`WheelTyre`) also says what it adds to the
+multibody vehicle (:meth:`~WheelTyre.add`, before the one ``Assemble``; everything off), what
+happens when it takes over from the connector tyres the car settled on
+(:meth:`~WheelTyre.switch_on`), and what it outputs per wheel (:meth:`~WheelTyre.contact`: a
+:class:`~chassisfe.manoeuvres.tyres.wheels.ContactHistory` of forces in SAE contact axes,
+slips, rolling speed and contact point). ``TYRES`` is the registry: a name on the command line
+or in :class:`~chassisfe.manoeuvres.turn.TurnOptions` picks the class, which gives its turn's
+defaults.
 
 - ``connector`` (thesis 3.4.6, 6.2.1): the suspension's own tyre connector to a ground node;
-  the turn prescribes the front ground nodes' paths (``manoeuvres/connector_turn.py``); no wheels.
+  the turn prescribes the front ground nodes' paths (``manoeuvres/connector_turn.py``); no
+  wheels.
 - ``rolling`` (6.2.2): spinning wheels on exudyn's penalty rolling discs with Coulomb friction
   ``mu``; the front wheels' spin is driven (``manoeuvres/wheel_turn.py``).
 - ``slip`` (7.2.1): spinning wheels carrying the Pacejka Magic Formula
-(``manoeuvres/tyres/force.py``,
-  the coefficient set a vehicle input, ``tyres:`` in vehicle.yaml); a rear-wheel speed
-  controller drives, the path follows from the tyre forces.
+  (``manoeuvres/tyres/force.py``, the coefficient set a vehicle input, ``tyres:`` in
+  vehicle.yaml); a rear-wheel speed controller drives, the path follows from the tyre forces.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import ClassVar, Protocol
+from typing import ClassVar, Protocol, Self
 
 import numpy as np
 
@@ -47,15 +49,28 @@ class TurnDefaults:
 
 
 class TyreModel(Protocol):
+    """What every tyre model declares (module docstring); mypy checks each model against it
+    (tests/typing_contracts.py)."""
+
     name: ClassVar[str]
     on_wheels: ClassVar[bool]
     kinematic: ClassVar[bool]        # the turn prescribes wheel speeds (Eqs. 6.5-6.9)
     defaults: ClassVar[TurnDefaults]
-    friction: float | None           # mu of the sliding check; None: the tyre's own law
+
+    @property
+    def friction(self) -> float | None:
+        """mu of the sliding check; None: the tyre's own law."""
 
     @classmethod
-    def from_options(cls, options, vehicle) -> "TyreModel":
+    def from_options(cls, options, vehicle) -> Self:
         """The tyre with its parameters from the turn's options and the vehicle."""
+
+    def solver(self, base: SolverSettings) -> SolverSettings: ...
+
+
+class WheelTyre(TyreModel, Protocol):
+    """A tyre on spinning wheels (``on_wheels``): its items, its switch-on and its contact
+    history, which every manoeuvre on wheels calls (``manoeuvres/on_wheels.py``)."""
 
     def add(self, vm: VehicleMBD, wheels: dict[str, Wheel], record: RunRecord) -> None: ...
 
@@ -63,8 +78,6 @@ class TyreModel(Protocol):
 
     def contact(self, record: RunRecord, wheels: dict[str, Wheel], t_on: float
                 ) -> ContactHistory: ...
-
-    def solver(self, base: SolverSettings) -> SolverSettings: ...
 
 
 @dataclass(frozen=True)
@@ -146,7 +159,7 @@ class SlipTyre:
     # tyre a stiff damper a 20 ms step cannot take
     defaults: ClassVar[TurnDefaults] = TurnDefaults(steer_time=1.0, angle_deg=60.0,
                                                     turn_step=0.01, ramp_step=0.01)
-    tyre: MagicFormulaTyre | None = None
+    tyre: MagicFormulaTyre
     controller: SpeedController = SpeedController()
     v_low: float = 1.0
     friction: float | None = None
