@@ -121,7 +121,7 @@ def test_a_lane_change_added_by_the_recipe_runs_through_loads(monkeypatch):
     done = loads.run_task(vehicle, tasks[0])
     assert not done.error, done.traceback
     cases = done.distilled.cases
-    assert cases and all(c.name.startswith("lane-change") for c in cases)
+    assert cases and all(c.case.name.startswith("lane-change") for c in cases)
 
     summary = done.distilled.summary                   # the run's summary.json part
     assert summary["completed"] and summary["manoeuvre"] == "lane change"
