@@ -50,6 +50,7 @@ def history_dataset(vm: VehicleMBD, record: RunRecord) -> xr.Dataset:
           np.zeros((n, len(attachments), 6)))
     n_modes = vm.reduction.basis.n_modes if vm.chassis is not None else 0
     q = rec.array("modal_q") if n and vm.chassis is not None else np.zeros((n, n_modes))
+    drawn, drawn_xyz, shapes = frame_mode_shapes(vm)
 
     def frame(name):
         return rec.array(name) if n else np.zeros((0, 3))
@@ -110,6 +111,13 @@ def history_dataset(vm: VehicleMBD, record: RunRecord) -> xr.Dataset:
         "modal_q": Variable(("time", "mode"), q, "1",
                             "FFRF modal coordinates of the chassis (elastic displacement = "
                             "basis x q; M-orthonormal basis, so q is in sqrt(kg) m)"),
+        "frame_mode_shape": Variable(("mode", "frame_node", "axis"), shapes, "1/sqrt(kg)",
+                                     "the mode basis at the frame's nodes and each member's "
+                                     "middle mesh node, chassis frame axes (elastic "
+                                     "displacement there = sum over modes of shape x modal_q; "
+                                     "the report draws the whole frame deformed from them)"),
+        "frame_node_xyz": Variable(("frame_node", "axis"), drawn_xyz, "m",
+                                   "undeformed position of each frame_node (SAE)"),
         "occupant_load": Variable(("time", "attachment", "load"), ol, "N, N m",
                                   "force (fx, fy, fz, N) and moment (mx, my, mz, N m) of each "
                                   "occupant attachment on the chassis, global axes: at the "
@@ -120,6 +128,7 @@ def history_dataset(vm: VehicleMBD, record: RunRecord) -> xr.Dataset:
     ds = xr.Dataset({k: (v.dims, v.values) for k, v in variables.items()},
                     coords={"time": t, "corner": corners, "axis": AXES, "node": nodes,
                             "pickup": pickups, "mode": np.arange(n_modes),
+                            "frame_node": drawn,
                             "attachment": attachments, "load": LOAD_COMPONENTS,
                             "frame_axis": AXES})
     for k, v in variables.items():
@@ -140,6 +149,28 @@ def history_dataset(vm: VehicleMBD, record: RunRecord) -> xr.Dataset:
     })
     ds.attrs.update(m.attributes(record))
     return ds
+
+
+def frame_mode_shapes(vm: VehicleMBD) -> tuple[list[str], np.ndarray, np.ndarray]:
+    """The chassis's mode basis where the report draws the frame: every frame node and, of a
+    member with interior mesh nodes, the one nearest its middle (``A-B:k``, fe/mesh.py):
+    (names, undeformed positions (SAE, m), shapes (mode, node, axis)). None without an
+    elastic chassis or the vehicle's frame."""
+    frame = getattr(getattr(vm.fe, "vehicle", None), "frame", None)
+    if vm.chassis is None or frame is None:
+        n_modes = vm.reduction.basis.n_modes if vm.chassis is not None else 0
+        return [], np.zeros((0, 3)), np.zeros((n_modes, 0, 3))
+    cm, basis = vm.reduction.condensed, vm.reduction.basis.matrix
+    where = {name: i for i, name in enumerate(cm.labels)}
+    names = [n for n in frame.names if n in where]
+    for m in frame.members:
+        inner = [lab for lab in cm.labels if lab.startswith(f"{m.a}-{m.b}:")]
+        if inner:
+            names.append(f"{m.a}-{m.b}:{max(1, (len(inner) + 1) // 2)}")
+    rows = np.array([where[n] for n in names], dtype=int)
+    shapes = basis.reshape(cm.n_nodes, 3, -1)[rows].transpose(2, 0, 1)
+    xyz = vm.fe.bare_chassis.model.xyz[np.asarray(cm.nodes)[rows]].reshape(-1, 3)
+    return names, xyz, shapes
 
 
 def spring_tension(rec, corners, n: int) -> np.ndarray:
