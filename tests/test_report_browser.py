@@ -250,6 +250,52 @@ def test_bump_playback_window_slider_legends_and_factor(browser, folders):
     assert _errors(browser) == []
 
 
+FRAME_POINTS = """const d = arguments[0], tr = d.data[0], s = d._fullLayout.scene;
+const span = Math.max(...['xaxis', 'yaxis', 'zaxis'].map(k => s[k].range[1] - s[k].range[0]));
+return [tr.name, tr.x, tr.y, tr.z, span / d.getBoundingClientRect().width];"""
+
+
+def _frame_at(driver, plot, scale: int):
+    """The drawn frame's points (n, 3; NaN at the gaps between members) at factor ``scale``,
+    and a pixel's length (m): the scene's largest extent over the plot's width."""
+    driver.find_element("css selector", f"#play-scales button[data-scale='{scale}']").click()
+    _wait(driver, f"return document.getElementById('play-scale-now').textContent"
+                  f".includes('{scale}x')", plot)
+    time.sleep(0.3)
+    name, *xyz, pixel = driver.execute_script(FRAME_POINTS, plot)
+    assert name.startswith("frame")
+    return np.array([[np.nan if v is None else v for v in c] for c in xyz], float).T, pixel
+
+
+def test_bump_deformation_factor_scales_the_whole_frame(browser, folders):
+    """The factor scales the elastic field of the whole frame (issue 30, item 3), not only
+    at the recorded bulkheads and pickups: from 100x to 500x most of the drawn frame's points
+    (every member's ends and middle) move by more than a pixel, and the displacement from
+    1x grows with the factor (499/99 times as far at 500x as at 100x)."""
+    import json
+
+    _open(browser, folders / "bump" / "report.html")
+    plot = browser.find_element("id", "play")
+    _view(browser, plot)
+    n = browser.execute_script("return arguments[0]._cfControls.state.values.length", plot)
+    browser.execute_script(f"arguments[0]._cfControls.show({n // 2})", plot)  # mid-strike
+    one, _ = _frame_at(browser, plot, 1)
+    hundred, pixel = _frame_at(browser, plot, 100)
+    five, _ = _frame_at(browser, plot, 500)
+    drawn = ~np.isnan(one[:, 0])
+    members = len(json.loads((folders / "bump" / "geometry.json").read_text())["frame"]
+                  ["members"])
+    assert drawn.sum() >= 2 * members                 # every member drawn
+    moved = np.linalg.norm(five[drawn] - hundred[drawn], axis=1)
+    share = float(np.mean(moved > pixel))
+    print(f"\n100x -> 500x: {100 * share:.1f} % of the frame's {drawn.sum()} drawn points "
+          f"move more than a pixel ({1e3 * pixel:.2f} mm); largest {1e3 * moved.max():.1f} mm")
+    assert share > 0.5, share
+    grow = (five - one)[drawn], (hundred - one)[drawn]      # (500 - 1) e and (100 - 1) e
+    assert np.allclose(grow[0], 499 / 99 * grow[1], atol=1e-3 * np.abs(grow[0]).max())
+    assert _errors(browser) == []
+
+
 def test_study_page_compares_like_for_like(browser, folders):
     page = folders / "study" / "report.html"
     _open(browser, page)

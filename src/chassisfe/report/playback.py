@@ -8,14 +8,20 @@ The page gets the histories decimated (``FRAMES`` output times for the 3D car pe
 ``history_view.POINTS`` samples for the plots); history.nc keeps everything. Nothing here is
 physics: the positions drawn are the recorded displacements added to the undeformed geometry.
 The chassis's rigid motion (its rotation from roll, pitch and yaw, SAE Z-Y-X, and the
-translation fitted to the recorded nodes) carries the whole frame; the recorded nodes
-(bulkheads and pickups) add their elastic displacement times the factor; a wheel is drawn as
-a circle at its ground node.
+translation fitted to the recorded nodes) carries the whole frame; its elastic field, times
+the factor, is the mode basis at the frame's nodes and each member's middle mesh node
+(history.nc ``frame_mode_shape``, once in the page) times the modal coordinates of the time
+shown (``modal_q``), summed in the browser: the whole frame deforms, tubes bent at their
+middle node. A history without ``frame_mode_shape`` (written before it was recorded) draws the
+frame carried rigidly and only the recorded nodes (bulkheads and pickups) deformed; those are
+drawn in either case, their recorded elastic displacement times the factor. A wheel is drawn
+as a circle at its ground node.
 3D views use ISO axes (x forward, y left, z up: SAE with y and z flipped).
 """
 
 from __future__ import annotations
 
+import base64
 import html
 import json
 from collections import defaultdict
@@ -92,11 +98,39 @@ def motion(ds, geo: dict) -> dict:
     W0 = np.array([geo["corners"][c]["wheel_centre"] for c in corners])
     ground = ds["ground_path"].values if "ground_path" in ds else G0 + ds["ground_u"].values
     return {"recorded": recorded, "X0": X0, "rigid": rigid, "elastic": Re, "frame": frame,
-            "R": R, "ground": ground, "wheel": ground + (W0 - G0),
+            "R": R, "T": T, "ground": ground, "wheel": ground + (W0 - G0),
             "radius": [geo["corners"][c]["tyre_radius"] for c in corners],
             "skeleton": skeleton(names, geo["frame"]["members"], recorded),
             "members": np.array([[index[a], index[b]] for a, b in geo["frame"]["members"]]),
             "corners": corners}
+
+
+def frame_field(ds, geo: dict) -> dict:
+    """The frame as the page draws it: its nodes (SAE, m, undeformed), the segments between
+    them, and the mode basis there (mode, node, 3; chassis axes) with the modal coordinates
+    (time, mode). From history.nc's ``frame_mode_shape`` (the frame's nodes and each member's
+    middle mesh node: a member is drawn through it); without it, geometry.json's nodes, no
+    modes (the frame rigid)."""
+    names = [str(n) for n in geo["frame"]["names"]]
+    members = geo["frame"]["members"]
+    if "frame_mode_shape" in ds and ds.sizes.get("frame_node", 0) and "modal_q" in ds:
+        drawn = [str(n) for n in ds["frame_node"].values]
+        index = {n: i for i, n in enumerate(drawn)}
+        lines = []
+        for a, b in members:
+            if a not in index or b not in index:
+                continue
+            mid = next((n for n in drawn if n.startswith(f"{a}-{b}:")), None)
+            lines += [[index[a], index[mid]], [index[mid], index[b]]] if mid else \
+                [[index[a], index[b]]]
+        return {"names": drawn, "xyz": ds["frame_node_xyz"].values,
+                "lines": np.array(lines, dtype=int).reshape(-1, 2),
+                "shapes": ds["frame_mode_shape"].values, "q": ds["modal_q"].values}
+    index = {n: i for i, n in enumerate(names)}
+    n_t = ds.sizes["time"]
+    return {"names": names, "xyz": np.array(geo["frame"]["xyz"], dtype=float),
+            "lines": np.array([[index[a], index[b]] for a, b in members], dtype=int),
+            "shapes": np.zeros((0, len(names), 3)), "q": np.zeros((n_t, 0))}
 
 
 def bump_ribbon(ds, mo) -> dict | None:
@@ -144,6 +178,14 @@ def playback_data(ds, geo: dict, window=None) -> tuple[dict, dict]:
 
     def iso(a):
         return a * ISO
+    field = frame_field(ds, geo)
+    n_modes = field["shapes"].shape[0]
+    # the frame's elastic field at the frames shown (chassis axes), for its peak
+    field_e = np.einsum("tm,mni->tni", field["q"][idx], field["shapes"])
+    peak = np.abs(field["shapes"]).reshape(n_modes, -1).max(axis=1, initial=0.0)
+    peak = np.where(peak > 0, peak, 1.0)
+    shapes16 = base64.b64encode(np.round(field["shapes"] * ISO / peak[:, None, None] * 32767)
+                                .astype("<i2").tobytes()).decode()
     heading = iso(mo["R"][idx][:, :, 0])
     yaw = np.unwrap(np.arctan2(mo["R"][:, 1, 0], mo["R"][:, 0, 0]))
     paths = mo["ground"][decimate(len(t), 2 * FRAMES)]
@@ -151,16 +193,24 @@ def playback_data(ds, geo: dict, window=None) -> tuple[dict, dict]:
         "t": np.round(t[idx], 5).tolist(), "views": views,
         "yawing": bool(np.ptp(yaw) > np.radians(5.0)),
         "shift": f32(iso(shift)), "n_rec": len(mo["recorded"]),
-        "n_frame": len(mo["frame"][0]), "names": mo["recorded"],
+        "names": mo["recorded"],
         "rigid": f32(iso(mo["rigid"][idx])), "elastic": f32(iso(mo["elastic"][idx])),
-        "frame": f32(iso(mo["frame"][idx])),
-        "frame_lines": mo["members"].ravel().tolist(),
+        # the frame: its nodes undeformed, the chassis's rotation (ISO: D R D) and translation
+        # per frame shown, one shape per mode (ISO axes) and the modal coordinates per frame
+        "n_frame": len(field["names"]), "frame_xyz": f32(iso(field["xyz"])),
+        "R": f32(mo["R"][idx] * ISO[None, :, None] * ISO[None, None, :]),
+        "T": f32(iso(mo["T"][idx])),
+        # each shape as int16 of its largest component, that peak / 32767 folded into its q
+        "n_modes": n_modes, "shapes": shapes16, "q": f32(field["q"][idx] * peak / 32767),
+        "frame_lines": field["lines"].ravel().tolist(),
         "skeleton": mo["skeleton"].ravel().tolist(),
         "ground": f32(iso(mo["ground"][idx])), "wheel": f32(iso(mo["wheel"][idx])),
         "heading": f32(heading), "radius": mo["radius"], "corners": mo["corners"],
         "paths": f32(iso(paths)), "n_paths": len(paths),
         "scales": list(SCALES),
-        "peak_elastic_mm": round(1e3 * float(np.linalg.norm(mo["elastic"], axis=2).max()), 3),
+        "peak_elastic_mm": round(1e3 * max(
+            float(np.linalg.norm(mo["elastic"], axis=2).max(initial=0.0)),
+            float(np.linalg.norm(field_e, axis=2).max(initial=0.0))), 3),
     }
     # the largest factor that draws the largest elastic displacement within 0.1 m
     data["scale"] = max([s for s in SCALES if s * data["peak_elastic_mm"] <= 100.0] or [1])
@@ -280,9 +330,20 @@ def manoeuvre_section(folder: Path, geo: dict | None, key: str = "play") -> list
     buttons = "".join(f'<button data-scale="{s}">{s}x</button>' for s in SCALES)
     views = "".join(f'<button data-view="{v["name"]}">{html.escape(v["label"])} '
                     f'({v["t0"]:.2f}-{v["t1"]:.2f} s)</button>' for v in data["views"])
-    body = (f"<p class='note'>The frame moves with the chassis's rigid motion; the recorded "
-            f"nodes (bulkheads and pickups, joined as in the frame) add their elastic "
-            f"displacement times the factor (largest {data['peak_elastic_mm']:.3f} mm). "
+    if data["n_modes"]:
+        drawn = (f"The frame moves with the chassis's rigid motion plus its elastic field "
+                 f"times the factor: the {data['n_modes']} chassis modes at the frame's "
+                 f"{data['n_frame']} drawn nodes (its nodes and each tube's middle) times "
+                 f"their modal coordinates (largest {data['peak_elastic_mm']:.3f} mm); the "
+                 "recorded nodes (bulkheads and pickups, joined as in the frame) are "
+                 "marked. ")
+    else:
+        drawn = ("The frame moves with the chassis's rigid motion (this history.nc has no "
+                 "frame_mode_shape: rerun the manoeuvre to draw the whole frame deformed); "
+                 "the recorded nodes (bulkheads and pickups, joined as in the frame) add "
+                 "their elastic displacement times the factor (largest "
+                 f"{data['peak_elastic_mm']:.3f} mm). ")
+    body = (f"<p class='note'>{drawn}"
             f"{len(data['t'])} of {ds.sizes['time']} output times, evenly spaced in time over "
             "the window shown; every one is in history.nc. The view follows the car; wheels "
             "are drawn at their ground nodes. The slider also moves the line on the plots "

@@ -238,7 +238,12 @@ window.chassisfe = (function () {
     const d = readData(div.id + "-data");
     const hist = document.getElementById(div.dataset.hist);
     const nr = d.n_rec, nf = d.n_frame, nc = d.corners.length;
-    const rigid = decode(d.rigid), elastic = decode(d.elastic), frame = decode(d.frame);
+    const rigid = decode(d.rigid), elastic = decode(d.elastic);
+    /* the frame: nodes X0, per frame shown the rotation R (row-major) and translation T, one
+       shape per mode (int16, mode-major, xyz per node) and the modal coordinates q (each
+       times its shape's int16 scale) */
+    const X0 = decode(d.frame_xyz), Rot = decode(d.R), Tr = decode(d.T), nm = d.n_modes;
+    const shapes = nm ? decode(d.shapes, "i2") : null, q = nm ? decode(d.q) : null;
     const ground = decode(d.ground), wheel = decode(d.wheel), heading = decode(d.heading);
     const shift = decode(d.shift), paths = decode(d.paths);
     let scale = d.scale, view = d.views[0], idx = view.idx;
@@ -249,9 +254,18 @@ window.chassisfe = (function () {
     function frameData(i) {
       const sx = shift[3 * i], sy = shift[3 * i + 1], sz = shift[3 * i + 2];
       const F = new Float32Array(3 * nf), P = new Float32Array(3 * nr);
+      /* the frame's nodes in the chassis frame: undeformed plus the factor times sum q_m phi_m */
+      const L = Float32Array.from(X0);
+      for (let m = 0; m < nm; m++) {
+        const c = scale * q[i * nm + m], o = 3 * nf * m;
+        if (c !== 0) for (let j = 0; j < 3 * nf; j++) L[j] += c * shapes[o + j];
+      }
+      const r = 9 * i, t3 = 3 * i;
       for (let n = 0; n < nf; n++) {
-        const o = 3 * (i * nf + n);
-        F[3 * n] = frame[o] - sx; F[3 * n + 1] = frame[o + 1] - sy; F[3 * n + 2] = frame[o + 2] - sz;
+        const x = L[3 * n], y = L[3 * n + 1], z = L[3 * n + 2];
+        F[3 * n] = Rot[r] * x + Rot[r + 1] * y + Rot[r + 2] * z + Tr[t3] - sx;
+        F[3 * n + 1] = Rot[r + 3] * x + Rot[r + 4] * y + Rot[r + 5] * z + Tr[t3 + 1] - sy;
+        F[3 * n + 2] = Rot[r + 6] * x + Rot[r + 7] * y + Rot[r + 8] * z + Tr[t3 + 2] - sz;
       }
       const s3 = [sx, sy, sz];
       for (let n = 0; n < nr; n++) for (let a = 0; a < 3; a++) {
@@ -357,8 +371,9 @@ window.chassisfe = (function () {
 
     const first = frameData(idx[0]);
     const styled = [
-      Object.assign({type: "scatter3d", mode: "lines", name: "frame (rigid motion)",
-        line: {color: "#9aa5b1", width: 2}}, first[0]),
+      Object.assign({type: "scatter3d", mode: "lines",
+        name: nm ? "frame (elastic x factor)" : "frame (rigid motion)",
+        line: {color: "#5b6b7d", width: 3}}, first[0]),
       Object.assign({type: "scatter3d", mode: "lines+markers",
         name: "bulkheads and pickups (elastic x factor)",
         line: {color: "#b42318", width: 5}, marker: {size: 3, color: "#b42318"}}, first[1]),
