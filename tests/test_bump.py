@@ -169,6 +169,30 @@ def test_histories_and_summary(bump, tmp_path):
     json.dumps(s)
 
 
+def test_frame_mode_shapes_give_the_recorded_elastic_field(bump, vehicle):
+    """history.nc's mode basis at the frame's nodes (every frame node and each member's
+    middle mesh node), times modal_q, is the recorded nodes' elastic displacement (the
+    report draws the whole frame from it)."""
+    ds = bump.dataset
+    drawn = [str(n) for n in ds["frame_node"].values]
+    assert set(vehicle.frame.names) <= set(drawn)
+    assert ds["frame_mode_shape"].shape == (ds.sizes["mode"], len(drawn), 3)
+    e = np.einsum("tm,mni->tni", ds["modal_q"].values, ds["frame_mode_shape"].values)
+    for node in ds["node"].values:
+        if str(node) in drawn:
+            k = drawn.index(str(node))
+            recorded = ds["node_e"].sel(node=node).values
+            assert np.allclose(e[:, k], recorded, atol=1e-9 * np.abs(recorded).max()), node
+    mid = [n for n in drawn if ":" in n]
+    assert mid and np.abs(e[:, [drawn.index(n) for n in mid]]).max() > 0
+    xyz = dict(zip(vehicle.frame.names, np.asarray(vehicle.frame.xyz)))
+    for n in mid:                                    # on its member, between its ends
+        a, b = n.split(":")[0].split("-")
+        x = ds["frame_node_xyz"].values[drawn.index(n)]
+        assert np.isclose(np.linalg.norm(x - xyz[a]) + np.linalg.norm(x - xyz[b]),
+                          np.linalg.norm(xyz[b] - xyz[a]))
+
+
 def test_no_pitch_from_the_slow_ramp(vehicle):
     """Table 6.2's ramp (2.24 m/s^2) hardly pitches the car: the difference between
     accelerating and cruising is a hundredth of a degree (thesis Fig. 6.6: no apparent change

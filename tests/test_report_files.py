@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 from chassisfe.cli import app
 
 from chassisfe.report.mode_view import chains
-from chassisfe.report.playback import _rotation, skeleton
+from chassisfe.report.playback import _rotation, frame_field, skeleton
 from chassisfe.report.vtk import read_vtk, read_vtk_vectors, write_mode_vtk, write_pvd, \
     write_vtu
 from paths import DATA
@@ -61,6 +61,22 @@ def test_skeleton_joins_recorded_nodes():
     assert sorted(map(tuple, pairs.tolist())) == [(0, 1), (2, 3)]
     lone = skeleton(["A", "x", "C"], [["A", "x"], ["x", "C"]], ["A", "C"])
     assert lone.tolist() == [[0, 1]]               # through the unrecorded node
+
+
+def test_frame_field_draws_members_through_their_middle_node():
+    geo = {"frame": {"names": ["A", "B", "C"], "xyz": [[0, 0, 0], [1, 0, 0], [1, 1, 0]],
+                     "members": [["A", "B"], ["B", "C"]]}}
+    shapes = np.arange(2 * 4 * 3, dtype=float).reshape(2, 4, 3)
+    ds = xr.Dataset({"frame_mode_shape": (("mode", "frame_node", "axis"), shapes),
+                     "frame_node_xyz": (("frame_node", "axis"),
+                                        [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0.5, 0, 0]]),
+                     "modal_q": (("time", "mode"), np.ones((3, 2)))},
+                    coords={"frame_node": ["A", "B", "C", "A-B:1"]})
+    f = frame_field(ds, geo)
+    assert f["lines"].tolist() == [[0, 3], [3, 1], [1, 2]]     # A-B through its middle
+    assert f["shapes"].shape == (2, 4, 3) and f["q"].shape == (3, 2)
+    old = frame_field(ds.drop_vars(["frame_mode_shape", "frame_node_xyz"]), geo)
+    assert old["lines"].tolist() == [[0, 1], [1, 2]] and old["shapes"].shape == (0, 3, 3)
 
 
 def test_rotation_matches_the_history_angles():
