@@ -6,11 +6,12 @@ strength folder load with no JavaScript error and their 3D plots draw (a screens
 variance). The mode viewer: Play animates the shape, the phase slider runs in degrees, the
 chassis fills its plot. The bump: the history plots open on the bump's strike with the whole
 run one click away, the time slider is linear in time and moves the car and the plots' time
-line, one legend per subplot, the deformation factor changes the car. Layout, at 1400x1000
+line, one legend per subplot, the deformation factor changes the car and scales the elastic
+field of the whole frame (100x -> 500x moves most of its drawn points). Layout, at 1400x1000
 and 1000x800, from the bounding boxes of the plots' elements: no control over a label, no
-tick label or legend cut by its plot, no legend on a colour bar. The first paint and the
-time to interactive of every page are printed (not asserted: a shared machine's timings say
-little). With CHASSISFE_SCREENSHOTS=1 it writes the screenshots docs/report-*.png (a test
+tick label or legend cut by its plot, no legend on a colour bar. The first paint, the time
+to interactive and to every plot drawn of every page are printed and written to
+open-times.json (not asserted: a shared machine's timings say little). With CHASSISFE_SCREENSHOTS=1 it writes the screenshots docs/report-*.png (a test
 run does not change the repository)."""
 
 import io
@@ -95,8 +96,12 @@ def _open(driver, page: Path) -> dict:
         if time.time() > deadline:
             pytest.fail(f"{page}: the plots did not draw")
         time.sleep(0.1)
+    every = driver.execute_script(
+        "const e = performance.getEntriesByName('chassisfe-all-drawn')[0];"
+        "return e ? e.startTime / 1e3 : null;")
     time.sleep(0.5)
-    return {"first paint": paint, "interactive (the plots near the view drawn)": ready}
+    return {"first paint": paint, "interactive (the plots near the view drawn)": ready,
+            "all drawn (the rest asked for then)": every}
 
 
 def _errors(driver) -> list:
@@ -433,13 +438,21 @@ def test_clean_layout(browser, folders, size):
 
 
 def test_open_times(browser, folders):
-    """First paint and the time to interactive (the plots within a screen of the view drawn:
-    the player draws the others as the reader scrolls to them) of every page, printed (-s
-    shows them): a fresh navigation each (the browser's cache warm after the other tests)."""
+    """First paint, the time to interactive (the plots within a screen of the view drawn and
+    painted: the player draws the others as the reader scrolls to them) and to every plot
+    drawn (the others asked for at interactive) of every page, printed (-s shows them) and
+    written to open-times.json in the test's folder, not asserted: a fresh navigation each
+    (the browser's cache warm after the other tests)."""
+    import json
+
+    results = {"load average": os.getloadavg()[0]}
     for name in PAGES:
         page = folders / name / "report.html"
         times = _open(browser, page)
         shown = ", ".join(f"{k} {v:.2f} s" if v is not None else f"{k} -"
                           for k, v in times.items())
-        print(f"\n{name} ({page.stat().st_size / 1e6:.1f} MB): {shown}")
+        print(f"\n{name} ({page.stat().st_size / 1e6:.2f} MB): {shown}")
         assert all(v is not None for v in times.values())
+        results[name] = {"size_mb": round(page.stat().st_size / 1e6, 3), **times}
+    (folders / "open-times.json").write_text(json.dumps(results, indent=1))
+    print(f"\n{folders / 'open-times.json'} (load average {results['load average']:.2f})")

@@ -16,7 +16,7 @@ import xarray as xr
 from scipy.spatial import cKDTree
 
 from ..fe.classify import CATEGORIES, FREE_FREE_KINDS, LABELS, SUSPENSION_KINDS, name_mode
-from .page import VIEW_ASPECT, data_block, f32, i16
+from .page import VIEW_ASPECT, data_block, f32, i8
 from .vtk import read_vtk, read_vtk_vectors
 
 ISO = np.array([1.0, -1.0, -1.0])       # SAE -> ISO display axes (x forward, y left, z up)
@@ -97,7 +97,7 @@ def mode_data(folder: Path, title: str) -> dict | None:
     share = ds["share"].values if ds is not None else []
     for number, kind, path in files:
         u = read_vtk_vectors(path, "mode_shape")[used] * ISO
-        q, _ = i16(u / max(float(np.max(np.linalg.norm(u, axis=1))), 1e-300))
+        q, _ = i8(u / max(float(np.max(np.linalg.norm(u, axis=1))), 1e-300))
         entry = {"n": number, "kind": kind.replace("_", " "), "u": q}
         if number in numbers:
             k = numbers.index(number)

@@ -7,8 +7,8 @@ Fast to open: the text and tables come first and paint before any script runs; p
 the player come last in the body, and the player draws the figures (each a JSON island, not
 an inline script): those in view and the 2D ones at once, one at a time, a 3D (WebGL) view
 when the reader scrolls near it (player.js ``start``). Large arrays
-travel as base64 of little-endian float32 or int16 (a mode shape scaled to its largest
-component): one shape per mode, whose phases the player computes.
+travel as base64 of little-endian float32, int16 or int8 (a mode shape, int8 scaled to its
+largest component): one shape per mode, whose phases the player computes.
 """
 
 from __future__ import annotations
@@ -51,12 +51,14 @@ def f32(a) -> str:
     return base64.b64encode(np.ascontiguousarray(a, dtype="<f4").tobytes()).decode()
 
 
-def i16(a) -> tuple[str, float]:
-    """``a`` scaled to int16 by its largest magnitude: (base64, that magnitude)."""
+def i8(a) -> tuple[str, float]:
+    """``a`` scaled to int8 by its largest magnitude: (base64, that magnitude). For a shape
+    drawn to a set size (a mode): the step is 1/254 of its largest component, below a pixel
+    at the page's 3D views (0.8 mm at a 2.5 m frame's 0.2 m amplitude; a pixel is ~2 mm)."""
     a = np.asarray(a, dtype=float)
     peak = float(np.max(np.abs(a))) if a.size else 0.0
-    q = np.round(a / peak * 32767) if peak > 0 else np.zeros_like(a)
-    return base64.b64encode(q.astype("<i2").tobytes()).decode(), peak
+    q = np.round(a / peak * 127) if peak > 0 else np.zeros_like(a)
+    return base64.b64encode(q.astype("i1").tobytes()).decode(), peak
 
 
 def data_block(key: str, data: dict) -> str:

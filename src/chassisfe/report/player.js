@@ -16,7 +16,8 @@ window.chassisfe = (function () {
   function decode(b64, type) {
     const bin = atob(b64), bytes = new Uint8Array(bin.length);
     for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
-    return type === "i2" ? new Int16Array(bytes.buffer) : new Float32Array(bytes.buffer);
+    return type === "i2" ? new Int16Array(bytes.buffer) :
+      type === "i1" ? new Int8Array(bytes.buffer) : new Float32Array(bytes.buffer);
   }
 
   function readData(id) {
@@ -170,7 +171,7 @@ window.chassisfe = (function () {
     let current = null;
     function shape(phase) {
       const {set, q} = current, X = set.X;
-      const s = Math.cos(Math.PI * phase / 180) * set.amplitude / 32767;
+      const s = Math.cos(Math.PI * phase / 180) * set.amplitude / 127;
       const P = new Float32Array(X.length);
       for (let i = 0; i < X.length; i++) P[i] = X[i] + s * q[i];
       return P;
@@ -195,7 +196,7 @@ window.chassisfe = (function () {
     function show(value) {
       controls.stop();
       const [si, mi] = value.split(":").map(Number), set = sets[si], mode = set.modes[mi];
-      current = {set: set, mode: mode, q: decode(mode.u, "i2")};
+      current = {set: set, mode: mode, q: decode(mode.u, "i1")};
       const X = set.X, t = traces(shape(0));
       const data = [
         Object.assign({type: "scatter3d", mode: "lines", name: "chassis",
@@ -436,14 +437,17 @@ window.chassisfe = (function () {
       let done;
       try { done = Promise.resolve(DRAW[e.dataset.kind](e)); }
       catch (err) { console.error(err); done = Promise.resolve(); }
-      return done.catch(err => console.error(err)).then(() => {
-        performance.mark("chassisfe-drawn " + e.id);
-        if (++drawn === items.length) {
-          performance.mark("chassisfe-all-drawn");
-          api.ready = true;
-        }
-        return new Promise(r => setTimeout(r, 0));      /* let the browser in between */
-      });
+      /* marked once the browser has painted a frame with it (a 3D view's WebGL draws in
+         an animation frame after plotly's promise) and let in between the plots */
+      return done.catch(err => console.error(err))
+        .then(() => new Promise(r => requestAnimationFrame(() => setTimeout(r, 0))))
+        .then(() => {
+          performance.mark("chassisfe-drawn " + e.id);
+          if (++drawn === items.length) {
+            performance.mark("chassisfe-all-drawn");
+            api.ready = true;
+          }
+        });
     }
     function enqueue(list) {
       list.filter(e => !queued.has(e)).forEach(e => {
