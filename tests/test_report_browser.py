@@ -11,8 +11,9 @@ field of the whole frame (100x -> 500x moves most of its drawn points). Layout, 
 and 1000x800, from the bounding boxes of the plots' elements: no control over a label, no
 tick label or legend cut by its plot, no legend on a colour bar. The first paint, the time
 to interactive and to every plot drawn of every page are printed and written to
-open-times.json (not asserted: a shared machine's timings say little). With CHASSISFE_SCREENSHOTS=1 it writes the screenshots docs/report-*.png (a test
-run does not change the repository)."""
+open-times.json (not asserted: a shared machine's timings say little). With
+CHASSISFE_SCREENSHOTS=1 it writes the screenshots docs/report-*.png (a test run does not
+change the repository)."""
 
 import io
 import itertools
@@ -299,6 +300,32 @@ def test_bump_deformation_factor_scales_the_whole_frame(browser, folders):
     grow = (five - one)[drawn], (hundred - one)[drawn]      # (500 - 1) e and (100 - 1) e
     assert np.allclose(grow[0], 499 / 99 * grow[1], atol=1e-3 * np.abs(grow[0]).max())
     assert _errors(browser) == []
+
+
+def test_bump_page_of_an_older_history(browser, folders, tmp_path):
+    """A history.nc written before frame_mode_shape existed still makes a page: the frame
+    carried rigidly, said so, the recorded nodes deformed."""
+    import shutil
+
+    import xarray as xr
+
+    from chassisfe.report.interactive import build_report
+
+    old = tmp_path / "old-bump"
+    shutil.copytree(folders / "bump", old)
+    ds = xr.load_dataset(old / "history.nc").drop_vars(["frame_mode_shape", "frame_node_xyz",
+                                                        "frame_node"])
+    ds.to_netcdf(old / "history.nc")
+    page = build_report(old)
+    assert "has no frame_mode_shape" in page.read_text()
+    _open(browser, page)
+    assert _errors(browser) == []
+    plot = browser.find_element("id", "play")
+    _view(browser, plot)
+    hundred, _ = _frame_at(browser, plot, 100)
+    five, _ = _frame_at(browser, plot, 500)
+    drawn = ~np.isnan(hundred[:, 0])
+    assert np.array_equal(hundred[drawn], five[drawn])     # rigid: the factor moves it not
 
 
 def test_study_page_compares_like_for_like(browser, folders):

@@ -182,7 +182,8 @@ def playback_data(ds, geo: dict, window=None) -> tuple[dict, dict]:
     n_modes = field["shapes"].shape[0]
     # the frame's elastic field at the frames shown (chassis axes), for its peak
     field_e = np.einsum("tm,mni->tni", field["q"][idx], field["shapes"])
-    peak = np.abs(field["shapes"]).reshape(n_modes, -1).max(axis=1, initial=0.0)
+    peak = np.abs(field["shapes"]).reshape(n_modes, -1).max(axis=1, initial=0.0) \
+        if n_modes else np.ones(0)
     peak = np.where(peak > 0, peak, 1.0)
     shapes16 = base64.b64encode(np.round(field["shapes"] * ISO / peak[:, None, None] * 32767)
                                 .astype("<i2").tobytes()).decode()
@@ -338,8 +339,10 @@ def manoeuvre_section(folder: Path, geo: dict | None, key: str = "play") -> list
                  "recorded nodes (bulkheads and pickups, joined as in the frame) are "
                  "marked. ")
     else:
-        drawn = ("The frame moves with the chassis's rigid motion (this history.nc has no "
-                 "frame_mode_shape: rerun the manoeuvre to draw the whole frame deformed); "
+        why = ("the chassis has no elastic modes in this run" if "frame_mode_shape" in ds
+               else "this history.nc has no frame_mode_shape: rerun the manoeuvre to draw "
+               "the whole frame deformed")
+        drawn = (f"The frame moves with the chassis's rigid motion ({why}); "
                  "the recorded nodes (bulkheads and pickups, joined as in the frame) add "
                  "their elastic displacement times the factor (largest "
                  f"{data['peak_elastic_mm']:.3f} mm). ")
