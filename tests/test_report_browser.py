@@ -6,12 +6,14 @@ strength folder load with no JavaScript error and their 3D plots draw (a screens
 variance). The mode viewer: Play animates the shape, the phase slider runs in degrees, the
 chassis fills its plot. The bump: the history plots open on the bump's strike with the whole
 run one click away, the time slider is linear in time and moves the car and the plots' time
-line, one legend per subplot, the deformation factor changes the car. Layout, at 1400x1000
+line, one legend per subplot, the deformation factor changes the car and scales the elastic
+field of the whole frame (100x -> 500x moves most of its drawn points). Layout, at 1400x1000
 and 1000x800, from the bounding boxes of the plots' elements: no control over a label, no
-tick label or legend cut by its plot, no legend on a colour bar. The first paint and the
-time to interactive of every page are printed (not asserted: a shared machine's timings say
-little). With CHASSISFE_SCREENSHOTS=1 it writes the screenshots docs/report-*.png (a test
-run does not change the repository)."""
+tick label or legend cut by its plot, no legend on a colour bar. The first paint, the time
+to interactive and to every plot drawn of every page are printed and written to
+open-times.json (not asserted: a shared machine's timings say little). With
+CHASSISFE_SCREENSHOTS=1 it writes the screenshots docs/report-*.png (a test run does not
+change the repository)."""
 
 import io
 import itertools
@@ -95,8 +97,12 @@ def _open(driver, page: Path) -> dict:
         if time.time() > deadline:
             pytest.fail(f"{page}: the plots did not draw")
         time.sleep(0.1)
+    every = driver.execute_script(
+        "const e = performance.getEntriesByName('chassisfe-all-drawn')[0];"
+        "return e ? e.startTime / 1e3 : null;")
     time.sleep(0.5)
-    return {"first paint": paint, "interactive (the plots near the view drawn)": ready}
+    return {"first paint": paint, "interactive (the plots near the view drawn)": ready,
+            "all drawn (the rest asked for then)": every}
 
 
 def _errors(driver) -> list:
@@ -250,6 +256,78 @@ def test_bump_playback_window_slider_legends_and_factor(browser, folders):
     assert _errors(browser) == []
 
 
+FRAME_POINTS = """const d = arguments[0], tr = d.data[0], s = d._fullLayout.scene;
+const span = Math.max(...['xaxis', 'yaxis', 'zaxis'].map(k => s[k].range[1] - s[k].range[0]));
+return [tr.name, tr.x, tr.y, tr.z, span / d.getBoundingClientRect().width];"""
+
+
+def _frame_at(driver, plot, scale: int):
+    """The drawn frame's points (n, 3; NaN at the gaps between members) at factor ``scale``,
+    and a pixel's length (m): the scene's largest extent over the plot's width."""
+    driver.find_element("css selector", f"#play-scales button[data-scale='{scale}']").click()
+    _wait(driver, f"return document.getElementById('play-scale-now').textContent"
+                  f".includes('{scale}x')", plot)
+    time.sleep(0.3)
+    name, *xyz, pixel = driver.execute_script(FRAME_POINTS, plot)
+    assert name.startswith("frame")
+    return np.array([[np.nan if v is None else v for v in c] for c in xyz], float).T, pixel
+
+
+def test_bump_deformation_factor_scales_the_whole_frame(browser, folders):
+    """The factor scales the elastic field of the whole frame (issue 30, item 3), not only
+    at the recorded bulkheads and pickups: from 100x to 500x most of the drawn frame's points
+    (every member's ends and middle) move by more than a pixel, and the displacement from
+    1x grows with the factor (499/99 times as far at 500x as at 100x)."""
+    import json
+
+    _open(browser, folders / "bump" / "report.html")
+    plot = browser.find_element("id", "play")
+    _view(browser, plot)
+    n = browser.execute_script("return arguments[0]._cfControls.state.values.length", plot)
+    browser.execute_script(f"arguments[0]._cfControls.show({n // 2})", plot)  # mid-strike
+    one, _ = _frame_at(browser, plot, 1)
+    hundred, pixel = _frame_at(browser, plot, 100)
+    five, _ = _frame_at(browser, plot, 500)
+    drawn = ~np.isnan(one[:, 0])
+    members = len(json.loads((folders / "bump" / "geometry.json").read_text())["frame"]
+                  ["members"])
+    assert drawn.sum() >= 2 * members                 # every member drawn
+    moved = np.linalg.norm(five[drawn] - hundred[drawn], axis=1)
+    share = float(np.mean(moved > pixel))
+    print(f"\n100x -> 500x: {100 * share:.1f} % of the frame's {drawn.sum()} drawn points "
+          f"move more than a pixel ({1e3 * pixel:.2f} mm); largest {1e3 * moved.max():.1f} mm")
+    assert share > 0.5, share
+    grow = (five - one)[drawn], (hundred - one)[drawn]      # (500 - 1) e and (100 - 1) e
+    assert np.allclose(grow[0], 499 / 99 * grow[1], atol=1e-3 * np.abs(grow[0]).max())
+    assert _errors(browser) == []
+
+
+def test_bump_page_of_an_older_history(browser, folders, tmp_path):
+    """A history.nc written before frame_mode_shape existed still makes a page: the frame
+    carried rigidly, said so, the recorded nodes deformed."""
+    import shutil
+
+    import xarray as xr
+
+    from chassisfe.report.interactive import build_report
+
+    old = tmp_path / "old-bump"
+    shutil.copytree(folders / "bump", old)
+    ds = xr.load_dataset(old / "history.nc").drop_vars(["frame_mode_shape", "frame_node_xyz",
+                                                        "frame_node"])
+    ds.to_netcdf(old / "history.nc")
+    page = build_report(old)
+    assert "has no frame_mode_shape" in page.read_text()
+    _open(browser, page)
+    assert _errors(browser) == []
+    plot = browser.find_element("id", "play")
+    _view(browser, plot)
+    hundred, _ = _frame_at(browser, plot, 100)
+    five, _ = _frame_at(browser, plot, 500)
+    drawn = ~np.isnan(hundred[:, 0])
+    assert np.array_equal(hundred[drawn], five[drawn])     # rigid: the factor moves it not
+
+
 def test_study_page_compares_like_for_like(browser, folders):
     page = folders / "study" / "report.html"
     _open(browser, page)
@@ -387,13 +465,21 @@ def test_clean_layout(browser, folders, size):
 
 
 def test_open_times(browser, folders):
-    """First paint and the time to interactive (the plots within a screen of the view drawn:
-    the player draws the others as the reader scrolls to them) of every page, printed (-s
-    shows them): a fresh navigation each (the browser's cache warm after the other tests)."""
+    """First paint, the time to interactive (the plots within a screen of the view drawn and
+    painted: the player draws the others as the reader scrolls to them) and to every plot
+    drawn (the others asked for at interactive) of every page, printed (-s shows them) and
+    written to open-times.json in the test's folder, not asserted: a fresh navigation each
+    (the browser's cache warm after the other tests)."""
+    import json
+
+    results = {"load average": os.getloadavg()[0]}
     for name in PAGES:
         page = folders / name / "report.html"
         times = _open(browser, page)
         shown = ", ".join(f"{k} {v:.2f} s" if v is not None else f"{k} -"
                           for k, v in times.items())
-        print(f"\n{name} ({page.stat().st_size / 1e6:.1f} MB): {shown}")
+        print(f"\n{name} ({page.stat().st_size / 1e6:.2f} MB): {shown}")
         assert all(v is not None for v in times.values())
+        results[name] = {"size_mb": round(page.stat().st_size / 1e6, 3), **times}
+    (folders / "open-times.json").write_text(json.dumps(results, indent=1))
+    print(f"\n{folders / 'open-times.json'} (load average {results['load average']:.2f})")

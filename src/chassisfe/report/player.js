@@ -16,7 +16,8 @@ window.chassisfe = (function () {
   function decode(b64, type) {
     const bin = atob(b64), bytes = new Uint8Array(bin.length);
     for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
-    return type === "i2" ? new Int16Array(bytes.buffer) : new Float32Array(bytes.buffer);
+    return type === "i2" ? new Int16Array(bytes.buffer) :
+      type === "i1" ? new Int8Array(bytes.buffer) : new Float32Array(bytes.buffer);
   }
 
   function readData(id) {
@@ -170,7 +171,7 @@ window.chassisfe = (function () {
     let current = null;
     function shape(phase) {
       const {set, q} = current, X = set.X;
-      const s = Math.cos(Math.PI * phase / 180) * set.amplitude / 32767;
+      const s = Math.cos(Math.PI * phase / 180) * set.amplitude / 127;
       const P = new Float32Array(X.length);
       for (let i = 0; i < X.length; i++) P[i] = X[i] + s * q[i];
       return P;
@@ -195,7 +196,7 @@ window.chassisfe = (function () {
     function show(value) {
       controls.stop();
       const [si, mi] = value.split(":").map(Number), set = sets[si], mode = set.modes[mi];
-      current = {set: set, mode: mode, q: decode(mode.u, "i2")};
+      current = {set: set, mode: mode, q: decode(mode.u, "i1")};
       const X = set.X, t = traces(shape(0));
       const data = [
         Object.assign({type: "scatter3d", mode: "lines", name: "chassis",
@@ -238,7 +239,12 @@ window.chassisfe = (function () {
     const d = readData(div.id + "-data");
     const hist = document.getElementById(div.dataset.hist);
     const nr = d.n_rec, nf = d.n_frame, nc = d.corners.length;
-    const rigid = decode(d.rigid), elastic = decode(d.elastic), frame = decode(d.frame);
+    const rigid = decode(d.rigid), elastic = decode(d.elastic);
+    /* the frame: nodes X0, per frame shown the rotation R (row-major) and translation T, one
+       shape per mode (int16, mode-major, xyz per node) and the modal coordinates q (each
+       times its shape's int16 scale) */
+    const X0 = decode(d.frame_xyz), Rot = decode(d.R), Tr = decode(d.T), nm = d.n_modes;
+    const shapes = nm ? decode(d.shapes, "i2") : null, q = nm ? decode(d.q) : null;
     const ground = decode(d.ground), wheel = decode(d.wheel), heading = decode(d.heading);
     const shift = decode(d.shift), paths = decode(d.paths);
     let scale = d.scale, view = d.views[0], idx = view.idx;
@@ -249,9 +255,18 @@ window.chassisfe = (function () {
     function frameData(i) {
       const sx = shift[3 * i], sy = shift[3 * i + 1], sz = shift[3 * i + 2];
       const F = new Float32Array(3 * nf), P = new Float32Array(3 * nr);
+      /* the frame's nodes in the chassis frame: undeformed plus the factor times sum q_m phi_m */
+      const L = Float32Array.from(X0);
+      for (let m = 0; m < nm; m++) {
+        const c = scale * q[i * nm + m], o = 3 * nf * m;
+        if (c !== 0) for (let j = 0; j < 3 * nf; j++) L[j] += c * shapes[o + j];
+      }
+      const r = 9 * i, t3 = 3 * i;
       for (let n = 0; n < nf; n++) {
-        const o = 3 * (i * nf + n);
-        F[3 * n] = frame[o] - sx; F[3 * n + 1] = frame[o + 1] - sy; F[3 * n + 2] = frame[o + 2] - sz;
+        const x = L[3 * n], y = L[3 * n + 1], z = L[3 * n + 2];
+        F[3 * n] = Rot[r] * x + Rot[r + 1] * y + Rot[r + 2] * z + Tr[t3] - sx;
+        F[3 * n + 1] = Rot[r + 3] * x + Rot[r + 4] * y + Rot[r + 5] * z + Tr[t3 + 1] - sy;
+        F[3 * n + 2] = Rot[r + 6] * x + Rot[r + 7] * y + Rot[r + 8] * z + Tr[t3 + 2] - sz;
       }
       const s3 = [sx, sy, sz];
       for (let n = 0; n < nr; n++) for (let a = 0; a < 3; a++) {
@@ -357,8 +372,9 @@ window.chassisfe = (function () {
 
     const first = frameData(idx[0]);
     const styled = [
-      Object.assign({type: "scatter3d", mode: "lines", name: "frame (rigid motion)",
-        line: {color: "#9aa5b1", width: 2}}, first[0]),
+      Object.assign({type: "scatter3d", mode: "lines",
+        name: nm ? "frame (elastic x factor)" : "frame (rigid motion)",
+        line: {color: "#5b6b7d", width: 3}}, first[0]),
       Object.assign({type: "scatter3d", mode: "lines+markers",
         name: "bulkheads and pickups (elastic x factor)",
         line: {color: "#b42318", width: 5}, marker: {size: 3, color: "#b42318"}}, first[1]),
@@ -421,14 +437,17 @@ window.chassisfe = (function () {
       let done;
       try { done = Promise.resolve(DRAW[e.dataset.kind](e)); }
       catch (err) { console.error(err); done = Promise.resolve(); }
-      return done.catch(err => console.error(err)).then(() => {
-        performance.mark("chassisfe-drawn " + e.id);
-        if (++drawn === items.length) {
-          performance.mark("chassisfe-all-drawn");
-          api.ready = true;
-        }
-        return new Promise(r => setTimeout(r, 0));      /* let the browser in between */
-      });
+      /* marked once the browser has painted a frame with it (a 3D view's WebGL draws in
+         an animation frame after plotly's promise) and let in between the plots */
+      return done.catch(err => console.error(err))
+        .then(() => new Promise(r => requestAnimationFrame(() => setTimeout(r, 0))))
+        .then(() => {
+          performance.mark("chassisfe-drawn " + e.id);
+          if (++drawn === items.length) {
+            performance.mark("chassisfe-all-drawn");
+            api.ready = true;
+          }
+        });
     }
     function enqueue(list) {
       list.filter(e => !queued.has(e)).forEach(e => {
