@@ -31,6 +31,13 @@ def timed(wall: dict, phase: str, cpu: dict | None = None):
             cpu[phase] = cpu.get(phase, 0.0) + time.process_time() - c
 
 
+FIGURES = ("none", "png", "all")
+"""``--figures``: ``none`` (no PNG: report.html and the CSV, Markdown, JSON, NetCDF and VTK
+files need none), ``png`` (the two twist-distribution figures of all variants beside the
+tables), ``all`` (those and each variant folder's PNGs: its twist distributions, twist
+against load and the first mode of each kind)."""
+
+
 def register(app: typer.Typer) -> None:
     @app.command()
     def study(
@@ -45,22 +52,31 @@ def register(app: typer.Typer) -> None:
         material: str = material_option(),
         stations: Optional[Path] = stations_option(),
         hardpoints: Optional[Path] = hardpoints_option(),
+        figures: str = typer.Option(
+            "none", "--figures", help="PNG figures: none (report.html needs none), png (the "
+            "twist distributions of all variants), all (also each variant folder's)"),
     ):
         """Twist distribution and free-free modes of every variant (of a vehicle folder, or of
         a bare frame: base and rigid); report.html, tables."""
         from ..analyses.modal import on_suspension as suspension_modal
         from ..analyses.statics import twist as twist_analysis
         from ..analyses.modal.free_free import run_free_free
+        from ..assembly.chassis import build_chassis
+        from ..errors import InputError
         from ..fe.classify import FREE_FREE_KINDS
         from ..fe.mesh import MeshOptions
         from ..report.interactive import build_report
-        from ..report.study import write_study
+        from ..report.study import write_study, write_timings
 
         with user_errors():
             t0, c0 = time.perf_counter(), time.process_time()
-            wall = dict.fromkeys(("load", "twist", "free_free_modes", "suspension_modes"), 0.0)
+            phases = ("load", "chassis", "twist", "free_free_modes", "suspension_modes")
+            wall = dict.fromkeys(phases, 0.0)
             cpu = dict(wall)
             bounded(modes, "--modes")
+            if figures not in FIGURES:
+                raise InputError(f"must be one of {', '.join(FIGURES)}, got {figures!r}",
+                                 field="--figures")
             vehicle = load_any(example, nodes, lines, units, material, abaqus, stations,
                                hardpoints)
             names = (list(vehicle.variant_names()) if variants == "all"
@@ -70,27 +86,41 @@ def register(app: typer.Typer) -> None:
             corner_model = "connectors" if vehicle.suspension is not None else "spider"
             twists, spiders, studies, on_suspension = [], [], [], []
             wall["load"], cpu["load"] = time.perf_counter() - t0, time.process_time() - c0
+            per_variant: dict[str, dict[str, dict]] = {}
             for v in models:
-                with step(f"{v.variant}: static twist ({corner_model})"), timed(wall, "twist", cpu):
+                vw, vc = per_variant.setdefault(v.variant, {"wall_s": {}, "cpu_s": {}}).values()
+
+                def phase(name, vw=vw, vc=vc):
+                    return _both(timed(wall, name, cpu), timed(vw, name, vc))
+
+                # the variant's chassis, built once: the twist models, the free-free modes
+                # and the model on the suspension start from it (copies; it is not changed)
+                with phase("chassis"):
+                    chassis = build_chassis(v, mesh)
+                with step(f"{v.variant}: static twist ({corner_model})"), phase("twist"):
                     twists.append(twist_analysis.run(v, twist_analysis.DEFAULT_LOADS,
-                                                     corner_model, mesh))
+                                                     corner_model, mesh, chassis))
                     if corner_model != "spider":
                         spiders.append(twist_analysis.run(v, twist_analysis.DEFAULT_LOADS,
-                                                          "spider", mesh))
-                with step(f"{v.variant}: free-free modes"), timed(wall, "free_free_modes", cpu):
-                    studies.append(run_free_free(v, modes, mesh))
+                                                          "spider", mesh, chassis))
+                with step(f"{v.variant}: free-free modes"), phase("free_free_modes"):
+                    studies.append(run_free_free(v, modes, mesh, chassis=chassis))
                 if vehicle.suspension is not None:
-                    with (step(f"{v.variant}: modes on the suspension"),
-                          timed(wall, "suspension_modes", cpu)):
+                    with step(f"{v.variant}: modes on the suspension"), phase("suspension_modes"):
                         # the thesis's Table 5.7 model: no driver, no engine (6.1)
                         on_suspension.append(suspension_modal.run(v, modes, mesh,
-                                                                  occupants=False))
+                                                                  occupants=False,
+                                                                  chassis=chassis))
             with step(f"writing {out}"), staged_output(out) as stage:
-                # wall time by phase (s) in summary.json: the writing up to that file, the
-                # total from the start of the command (imports not included)
+                # wall and CPU time by phase (s) in summary.json: the writing up to that file,
+                # the total from the start of the command (imports not included)
                 write_study(stage, vehicle, twists, studies, spiders, on_suspension, wall, t0,
-                            cpu, c0)
+                            cpu, c0, figures=figures, variant_times=per_variant)
+                t_report, c_report = time.perf_counter(), time.process_time()
                 build_report(stage, vehicle)
+                # the page's own time, and the total with it, added to summary.json after
+                times = write_timings(stage, time.perf_counter() - t_report,
+                                      time.process_time() - c_report, t0, c0)
             spider = {r.variant: r for r in spiders}
             for s, t in zip(studies, twists):
                 first = ", ".join(f"{k.replace('_', ' ')} {s.first[k][1]:.1f} Hz"
@@ -100,4 +130,21 @@ def register(app: typer.Typer) -> None:
                 say(f"  {s.variant:13s} {s.mass_kg:6.2f} kg  twist "
                     f"{t.stiffness_nm_per_deg:.0f} N m/deg {support(corner_model, short=True)}"
                     f"{riley}; {first}")
+            say(f"  time: {time_line(times)}")
             say(f"  report: {out / 'report.html'}")
+
+
+@contextmanager
+def _both(a, b):
+    """Two context managers as one (a phase's time for the study and for its variant)."""
+    with a, b:
+        yield
+
+
+def time_line(times: dict) -> str:
+    """summary.json's times as one line: wall (CPU) s of each phase, then the total."""
+    wall, cpu = times["wall_s"], times["cpu_s"]
+    parts = [f"{k.replace('_', ' ')} {wall[k]:.1f} ({cpu[k]:.1f})" for k in wall
+             if k != "total"]
+    return (", ".join(parts) + f"; total {wall['total']:.1f} s wall ({cpu['total']:.1f} s CPU"
+            ", imports not included)")

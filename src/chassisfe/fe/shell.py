@@ -179,7 +179,28 @@ class ShellBlock:
         self.areas = np.array([q.area for q in elements])
         return elements
 
+    def _cached(self, key: str, compute):
+        """``compute()``'s triplets, kept while this block's ``prop`` and ``coords`` are the
+        same objects: a study assembles the same panels into several models (twist, free-free,
+        on the suspension), and pyfe3d's per-element loop is the slow part. A copy with another
+        ``prop`` (analyses/design/sizing_panels.py) computes its own. The arrays are read-only,
+        so that no caller can change what the next one gets."""
+        cache = self.__dict__.get("_coo_cache")
+        if cache is None or cache["owner"] != id(self):    # none yet, or a copy's
+            cache = self.__dict__["_coo_cache"] = {"owner": id(self)}
+        hit = cache.get(key)
+        if hit is not None and hit[0] is self.prop and hit[1] is self.coords:
+            return hit[2]
+        out = tuple(compute())
+        for a in out:
+            a.flags.writeable = False
+        cache[key] = (self.prop, self.coords, out)
+        return out
+
     def stiffness_coo(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self._cached("K", self._stiffness_coo)
+
+    def _stiffness_coo(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = len(self._elements) * _QUAD.KC0_SPARSE_SIZE
         rows, cols, vals = np.zeros(n, INT), np.zeros(n, INT), np.zeros(n)
         x = self.coords.ravel()
@@ -196,6 +217,9 @@ class ShellBlock:
             node_mass = np.repeat(mass_per_area * self.areas / 4.0, 4)
             dofs = (DOFS_PER_NODE * self.quads.ravel()[:, None] + np.arange(3)).ravel()
             return dofs, dofs, np.repeat(node_mass, 3)
+        return self._cached("M", self._consistent_mass_coo)
+
+    def _consistent_mass_coo(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         n = len(self._elements) * _QUAD.M_SPARSE_SIZE
         rows, cols, vals = np.zeros(n, INT), np.zeros(n, INT), np.zeros(n)
         x = self.coords.ravel()

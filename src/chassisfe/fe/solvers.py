@@ -68,9 +68,12 @@ def factor_symmetric(A: sp.spmatrix) -> spla.SuperLU:
                      options={"SymmetricMode": True})
 
 
+@one_blas_thread
 def solve_static(K: sp.spmatrix, F: np.ndarray, reduction: Reduction | None = None,
                  labels=None) -> np.ndarray:
-    """Displacements (n_dof,) or (n_dof, n_cases) for loads F of the same shape."""
+    """Displacements (n_dof,) or (n_dof, n_cases) for loads F of the same shape (one BLAS
+    thread: SuperLU's solve of many load cases took 16x longer per case on two OpenBLAS
+    threads than on one when the other core was busy, 20 against 1.2 ms for 14 000 DOF)."""
     red = reduction or _identity(K.shape[0])
     Kr = red.reduce_matrix(K)
     Fr = red.reduce_load(F, K)
@@ -201,11 +204,11 @@ def _shift_invert(Ka, Ma, k, sigma, dense_below=300):
         order = np.argsort(w2)[:k]
         return w2[order], vecs[:, order]
     try:
-        lu = factor_symmetric(Ka - sigma * Ma)
-        opinv = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
-        # one BLAS thread: ARPACK's small dense steps gain nothing from a second thread,
-        # and lose a lot when the other core is busy
+        # one BLAS thread (the factorisation too): ARPACK's small dense steps gain nothing
+        # from a second thread, and lose a lot when the other core is busy
         with threadpool_limits(1, "blas"):
+            lu = factor_symmetric(Ka - sigma * Ma)
+            opinv = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
             return spla.eigsh(Ka, k=min(k, n - 2), M=Ma, sigma=sigma, which="LM", OPinv=opinv,
                               v0=start_vector(n))
     except (RuntimeError, spla.ArpackError) as exc:

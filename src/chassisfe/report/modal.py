@@ -19,7 +19,6 @@ import numpy as np
 
 from ..analyses.modal.free_free import ModalStudy
 from ..fe.classify import FREE_FREE_KINDS, SUSPENSION_KINDS
-from . import plots
 from .datasets import modal_dataset, save
 from .summary import write_json
 from .tables import markdown, write_csv
@@ -50,10 +49,10 @@ def mode_rows(study: ModalStudy) -> list[list]:
 
 def write_modal(stage: Path, study, extra_summary: dict | None = None,
                 kinds=FREE_FREE_KINDS, title: str = "Free-free modes",
-                extra_text: str = "") -> None:
+                extra_text: str = "", figures: bool = True) -> None:
     """All the files above into ``stage``; ``kinds`` are listed under 'First modes of each
     kind', ``extra_text`` (Markdown) follows that list, ``extra_summary`` extends
-    summary.json."""
+    summary.json; ``figures=False``: no PNG (``chassisfe study --figures``)."""
     header = MODES_HEADER
     rows = mode_rows(study)
     write_csv(stage / "modes.csv", header, rows)
@@ -77,10 +76,13 @@ def write_modal(stage: Path, study, extra_summary: dict | None = None,
                        {"mode_shape": u[:, :, i]}, quads,
                        title=f"{study.name} mode {i + 1} {kind} {study.frequencies_hz[i]:.3f} Hz",
                        geometry=geometry)
-    plots.mode_shapes(model.xyz, lines, [
-        (u[:, :, number - 1], f"{study.name} ({study.variant}): first "
-         f"{kind.replace('_', ' ')}, {freq:.1f} Hz", stage / f"mode_{number:02d}_{kind}.png")
-        for kind, (number, freq) in study.first.items()])
+    if figures:
+        from . import plots    # matplotlib: imported only when drawn
+
+        plots.mode_shapes(model.xyz, lines, [
+            (u[:, :, number - 1], f"{study.name} ({study.variant}): first "
+             f"{kind.replace('_', ' ')}, {freq:.1f} Hz", stage / f"mode_{number:02d}_{kind}.png")
+            for kind, (number, freq) in study.first.items()])
     summary = {
         "vehicle": study.name, "variant": study.variant, "mass_kg": study.mass_kg,
         "n_nodes": model.n_nodes, "n_dof": model.n_dof,

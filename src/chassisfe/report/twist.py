@@ -16,16 +16,16 @@ from pathlib import Path
 
 import numpy as np
 
-from . import plots
 from .datasets import save, twist_dataset
 from .summary import write_json
 from .tables import markdown, write_csv
 from .thesis import support
 
 
-def write_twist(stage: Path, result, references: list) -> None:
+def write_twist(stage: Path, result, references: list, figures: bool = True) -> None:
     """All the files above into ``stage``; ``references`` (other variants or corner
-    models) are drawn beside ``result`` and compared in twist.md."""
+    models) are drawn beside ``result`` and compared in twist.md; ``figures=False``: no
+    PNG (``chassisfe study --figures``)."""
     rows = [[s, f"{x:.6g}", f"{load:g}", f"{a:.6g}", f"{e:.6g}"]
             for s, x, angles, exact in zip(result.stations, result.station_x, result.angle_deg,
                                            result.exact_angle_deg)
@@ -62,10 +62,13 @@ def write_twist(stage: Path, result, references: list) -> None:
     save(twist_dataset(result), stage / "twist.nc")
     for r in references:
         save(twist_dataset(r), stage / f"reference-{r.variant}-{r.suspension}.nc")
-    curves = [result, *references]
-    for load in sorted({lo, hi}):
-        plots.twist_distribution(curves, load, stage / f"twist_distribution_{load:g}N.png")
-    plots.twist_against_load(result, stage / "twist_vs_load.png")
+    if figures:
+        from . import plots    # matplotlib: imported only when drawn
+
+        curves = [result, *references]
+        for load in sorted({lo, hi}):
+            plots.twist_distribution(curves, load, stage / f"twist_distribution_{load:g}N.png")
+        plots.twist_against_load(result, stage / "twist_vs_load.png")
     write_json(stage / "summary.json", {
         "vehicle": result.name, "variant": result.variant, "suspension": result.suspension,
         "mass_kg": result.mass_kg, "stiffness_nm_per_deg": result.stiffness_nm_per_deg,

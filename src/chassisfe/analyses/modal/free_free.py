@@ -40,10 +40,13 @@ class ModalStudy:
 
 
 def run_free_free(source: Vehicle | Frame, n_modes: int = 20,
-                  mesh: MeshOptions = MeshOptions(), name: str | None = None) -> ModalStudy:
-    """First ``n_modes`` elastic free-free modes, rigid-body modes kept apart, classified."""
+                  mesh: MeshOptions = MeshOptions(), name: str | None = None,
+                  chassis: ChassisModel | None = None) -> ModalStudy:
+    """First ``n_modes`` elastic free-free modes, rigid-body modes kept apart, classified;
+    ``chassis``: the source's chassis already built with ``mesh`` (``build_chassis``; not
+    changed), reused instead of built again."""
     t0 = time.perf_counter()
-    chassis = build_chassis(source, mesh)
+    chassis = chassis if chassis is not None else build_chassis(source, mesh)
     model = chassis.model
     K, M = model.stiffness(), model.mass()
     t1 = time.perf_counter()

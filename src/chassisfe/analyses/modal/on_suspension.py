@@ -34,6 +34,7 @@ from ...kinematics.corner import motion_ratio
 from ..statics.roll_stiffness import heave_rates, twist_rates
 from ...fe.classify import (SUSPENSION_KINDS, first_of_each, mode_shares, name_modes, rigid_fit,
                             with_unsprung)
+from ...assembly.chassis import ChassisModel
 from ...assembly.vehicle import VehicleModel, build_vehicle_model
 
 
@@ -170,16 +171,16 @@ class RollBreakdown:
                      / (2 * np.pi))
 
 
-def roll_breakdown(study: "SuspensionModalStudy") -> RollBreakdown:
-    """Why the roll mode's frequency is what it is (``RollBreakdown``)."""
+def roll_breakdown(study: "SuspensionModalStudy", matrices=None) -> RollBreakdown:
+    """Why the roll mode's frequency is what it is (``RollBreakdown``); ``matrices``: the
+    model's (K, M, reduction) when already assembled (else assembled here)."""
     if "roll" not in study.first:
         raise InputError("no roll mode among the modes found", field="modes")
     vm = study.vehicle_model
     model = vm.model
     k = study.first["roll"][0] - 1                     # mode numbers count from 1
     phi = study.modes.shapes[:, k]
-    K, M = model.stiffness(), model.mass()
-    red = model.reduction()
+    K, M, red = matrices or (model.stiffness(), model.mass(), model.reduction())
     q = phi[red.masters]                               # the mode in reduced coordinates
     Kr, Mr = red.reduce_matrix(K), red.reduce_matrix(M)
     sprung = np.concatenate([vm.sprung_nodes, vm.occupant_body_nodes(coupled_only=True)])
@@ -202,18 +203,22 @@ def roll_breakdown(study: "SuspensionModalStudy") -> RollBreakdown:
 
 
 def run(vehicle: Vehicle, n_modes: int = 20, mesh: MeshOptions = MeshOptions(),
-        tyre_guides: bool = True, suspension=None, occupants: bool = True):
+        tyre_guides: bool = True, suspension=None, occupants: bool = True,
+        chassis: ChassisModel | None = None):
     """First ``n_modes`` modes of the chassis on its suspension, ground pinned (Table 5.1);
-    ``occupants=False`` leaves the driver and the engine out (the thesis's model)."""
+    ``occupants=False`` leaves the driver and the engine out (the thesis's model);
+    ``chassis``: the vehicle's chassis already built with ``mesh`` (``build_chassis``),
+    reused (copied, not changed) instead of built again."""
 
     t0 = time.perf_counter()
     vm = build_vehicle_model(vehicle, suspension, mesh=mesh, tyre_guides=tyre_guides,
-                             occupants=occupants)
+                             occupants=occupants, chassis=chassis)
     pin_ground(vm.model, vm.corners)
     model = vm.model
     K, M = model.stiffness(), model.mass()
+    red = model.reduction()
     t1 = time.perf_counter()
-    modes = solve_modes(K, M, n_modes, model.reduction(),
+    modes = solve_modes(K, M, n_modes, red,
                         model.rigid_body_fields(about=model.centre_of_mass()),
                         labels=lambda i: model.labels[i],
                         free_motions=0 if tyre_guides else 3)  # x, y, yaw on sliding tyres
@@ -239,6 +244,6 @@ def run(vehicle: Vehicle, n_modes: int = 20, mesh: MeshOptions = MeshOptions(),
                                  kinds, shares, first, vm, closed, rates, ratios,
                                  {"assemble_s": t1 - t0, "solve_s": t2 - t1}, roll_rates)
     if "roll" in first:
-        study.roll = roll_breakdown(study)
+        study.roll = roll_breakdown(study, (K, M, red))
     study.timings["total_s"] = time.perf_counter() - t0
     return study

@@ -14,7 +14,7 @@ from __future__ import annotations
 from typing import Literal
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -24,7 +24,7 @@ from ...fe.mesh import MeshOptions
 from ...fe.solvers import solve_static
 from ...model.loadcases import LoadCase
 from ...model.vehicle import Vehicle
-from ...assembly.chassis import build_chassis
+from ...assembly.chassis import ChassisModel, build_chassis
 from ...assembly.vehicle import build_vehicle_model
 
 DEFAULT_LOADS = np.arange(50.0, 601.0, 50.0)
@@ -88,11 +88,16 @@ def station_angles(xyz: np.ndarray, u: np.ndarray, left: np.ndarray, right: np.n
     return eq41, exact
 
 
-def _model(vehicle: Vehicle, suspension: str, mesh: MeshOptions):
-    """The FE model and the wheel-centre node of each corner."""
+def _model(vehicle: Vehicle, suspension: str, mesh: MeshOptions,
+           chassis: ChassisModel | None = None):
+    """The FE model and the wheel-centre node of each corner; ``chassis``: the vehicle's
+    chassis already built with ``mesh`` (copied, not changed)."""
     if suspension == "spider":
         _check(vehicle)
-        chassis = build_chassis(vehicle, mesh)
+        if chassis is None:
+            chassis = build_chassis(vehicle, mesh)
+        else:
+            chassis = replace(chassis, model=chassis.model.copy())
         model = chassis.model
         return model, chassis.chassis_mass(), {c: _spider(model, vehicle, c)
                                                for c in ("LF", "RF", "LR", "RR")}
@@ -102,7 +107,8 @@ def _model(vehicle: Vehicle, suspension: str, mesh: MeshOptions):
                              file=vehicle.file, field="stations")
         # the thesis's twist model: the full suspension without the tyre springs (4.2.2); a
         # chassis study, so the bare chassis: no driver, no engine
-        vm = build_vehicle_model(vehicle, mesh=mesh, tyres=False, occupants=False)
+        vm = build_vehicle_model(vehicle, mesh=mesh, tyres=False, occupants=False,
+                                 chassis=chassis)
         model = vm.model
         return model, vm.chassis.chassis_mass(), {c: model.node(c) for c in vm.corners}
     raise InputError(f"unknown corner model {suspension!r} (use connectors or spider)",
@@ -110,10 +116,11 @@ def _model(vehicle: Vehicle, suspension: str, mesh: MeshOptions):
 
 
 def supported_model(vehicle: Vehicle, suspension: TwistSupport = "spider",
-                    mesh: MeshOptions = MeshOptions()):
+                    mesh: MeshOptions = MeshOptions(), chassis: ChassisModel | None = None):
     """Table 4.1's model: (FE model, chassis mass, wheel-centre node per corner), LR and RR
-    fixed in all DOF, UR3 fixed at LF and RF; loads go on LF and RF in z."""
-    model, chassis_mass, centres = _model(vehicle, suspension, mesh)
+    fixed in all DOF, UR3 fixed at LF and RF; loads go on LF and RF in z. ``chassis``: the
+    vehicle's chassis already built with ``mesh`` (copied, not changed)."""
+    model, chassis_mass, centres = _model(vehicle, suspension, mesh, chassis)
     for c in ("LR", "RR"):
         model.constraints.fix(centres[c], range(6), why=f"{c} fixed (Table 4.1)")
     for c in ("LF", "RF"):
@@ -122,15 +129,17 @@ def supported_model(vehicle: Vehicle, suspension: TwistSupport = "spider",
 
 
 def run(vehicle: Vehicle, loads=DEFAULT_LOADS, suspension: TwistSupport = "spider",
-        mesh: MeshOptions = MeshOptions()) -> TwistResult:
+        mesh: MeshOptions = MeshOptions(), chassis: ChassisModel | None = None) -> TwistResult:
     """Static twist of the vehicle's chassis (its variant applied) for each load Fz.
 
-    ``suspension``: ``spider`` (rigid suspension) or ``connectors`` (the suspension)."""
+    ``suspension``: ``spider`` (rigid suspension) or ``connectors`` (the suspension);
+    ``chassis``: the vehicle's chassis already built with ``mesh`` (``build_chassis``), reused
+    (copied, not changed) instead of built again."""
     if suspension not in TWIST_SUPPORTS:
         raise InputError(f"must be one of {', '.join(TWIST_SUPPORTS)}, got {suspension!r}",
                          field="suspension")
     t0 = time.perf_counter()
-    model, chassis_mass, centres = supported_model(vehicle, suspension, mesh)
+    model, chassis_mass, centres = supported_model(vehicle, suspension, mesh, chassis)
     loads = np.asarray(loads, dtype=float)
     F = np.zeros((model.n_dof, len(loads)))
     F[model.dof("LF", 2)] = loads
