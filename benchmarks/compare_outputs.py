@@ -1,6 +1,7 @@
 """Compare two output folders of a command number by number: every CSV, JSON and Markdown
-file present in both (cells and values that parse as numbers within a relative tolerance,
-the rest exactly), optionally every NetCDF variable; times (keys ``time_s``, ``wall_s``,
+file present in both (cells and values that parse as numbers within |a - b| <= atol +
+rtol max(|a|, |b|), the rest exactly), optionally every NetCDF variable (its largest
+difference against atol + rtol times its largest value); times (keys ``time_s``, ``wall_s``,
 ``cpu_s``, ``variants_s``) are skipped. Lists the files only one side has.
 
     python benchmarks/compare_outputs.py BEFORE AFTER [--rtol 1e-9] [--atol 0] [--netcdf]
@@ -94,11 +95,12 @@ def compare_netcdf(d: Diff, a: Path, b: Path, name: str) -> None:
                 d.problems.append(f"{name}:{v}: shape {p.shape} vs {q.shape}")
             elif p.dtype.kind in "fc":
                 scale = max(float(np.nanmax(np.abs(p))) if p.size else 0.0, 1e-300)
-                err = float(np.nanmax(np.abs(p - q))) / scale if p.size else 0.0
+                diff = float(np.nanmax(np.abs(p - q))) if p.size else 0.0
+                err = diff / scale
                 d.values += p.size
                 if err > d.worst[0]:
                     d.worst = (err, f"{name}:{v} (largest difference / largest value)")
-                if err > d.rtol:
+                if diff > d.atol + d.rtol * scale:
                     d.problems.append(f"{name}:{v}: largest difference {err:.2e} of the "
                                       "largest value")
             elif not np.array_equal(p, q):

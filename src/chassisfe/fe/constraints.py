@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
 from .dofs import DOF_NAMES, DOFS_PER_NODE
@@ -139,29 +140,33 @@ class Constraints:
 
     def _expand(self, dofs: np.ndarray, coefs: np.ndarray):
         """Rewrite terms on rigid-body nodes in the master's DOFs:
-        n . u_s = n . u_m + theta_m . (d x n), n . theta_s = n . theta_m."""
-        out_d, out_c = [], []
-        for d, c in zip(dofs, coefs):
-            node, k = divmod(int(d), DOFS_PER_NODE)
-            if node not in self._alias:
-                out_d.append(int(d))
-                out_c.append(c)
+        n . u_s = n . u_m + theta_m . (d x n), n . theta_s = n . theta_m.
+
+        Plain Python on the few terms of an equation (numpy's per-call overhead was most of a
+        study's constraint build); the same sums in the same order as ``np.cross`` of the arm
+        with c e_k and ``np.add.at`` over the terms, so the coefficients are the same."""
+        alias = self._alias
+        summed: dict[int, float] = {}
+        for d, c in zip(dofs.tolist(), coefs.tolist()):
+            node, k = divmod(d, DOFS_PER_NODE)
+            if node not in alias:
+                summed[d] = summed.get(d, 0.0) + c
                 continue
-            master, arm = self._alias[node]
+            master, arm = alias[node]
             base = DOFS_PER_NODE * master
-            out_d.append(base + k)
-            out_c.append(c)
+            summed[base + k] = summed.get(base + k, 0.0) + c
             if k < 3:
-                e = np.zeros(3)
+                ax, ay, az = arm.tolist()
+                # arm x (c e_k), as np.cross computes it: a_y e_z - a_z e_y, ...
+                e = [0.0, 0.0, 0.0]
                 e[k] = c
-                out_d += [base + 3, base + 4, base + 5]
-                out_c += list(np.cross(arm, e))
-        d = np.array(out_d, dtype=np.int64)
-        uniq, inv = np.unique(d, return_inverse=True)
-        summed = np.zeros(len(uniq))
-        np.add.at(summed, inv, out_c)
-        keep = np.abs(summed) > 1e-14 * max(np.abs(summed).max(), 1e-300)
-        return uniq[keep], summed[keep]
+                cross = (ay * e[2] - az * e[1], az * e[0] - ax * e[2], ax * e[1] - ay * e[0])
+                for j in range(3):
+                    summed[base + 3 + j] = summed.get(base + 3 + j, 0.0) + cross[j]
+        uniq = np.array(sorted(summed), dtype=np.int64)
+        values = np.array([summed[d] for d in uniq.tolist()])
+        keep = np.abs(values) > 1e-14 * max(np.abs(values).max(), 1e-300)
+        return uniq[keep], values[keep]
 
     def _expanded_rows(self):
         """Equations with terms on rigid-body nodes rewritten on their masters."""
@@ -278,7 +283,10 @@ class Constraints:
             used = np.flatnonzero(np.diff(Cm.indptr) > 0)  # master columns that appear
             select = sp.csr_matrix((np.ones(len(used)), (np.arange(len(used)), used)),
                                    shape=(len(used), Cm.shape[1]))
-            X = sp.csc_matrix(lu.solve(Cm[:, used].toarray())) @ select
+            # one BLAS thread: this dense many-column solve took 0.34 s instead of 0.04 s
+            # on two OpenBLAS threads when the other core was busy (1316 x 1818, a twist model)
+            with threadpool_limits(1, "blas"):
+                X = sp.csc_matrix(lu.solve(Cm[:, used].toarray())) @ select
             gs = lu.solve(rhs)
         T = sp.vstack([sp.identity(len(masters), format="csr"), -X.tocsr()]).tocsr()
         order = np.concatenate([masters, slaves])

@@ -131,6 +131,7 @@ def expected_rigid_modes(reduction: Reduction, rigid_fields: np.ndarray) -> int:
     return int(6 - np.sum(s > 1e-8 * scale * np.sqrt(len(rigid_fields))))
 
 
+@one_blas_thread
 def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int,
                 reduction: Reduction | None = None, rigid_fields: np.ndarray | None = None,
                 labels=None, rigid_tol_hz: float = 0.05, shift_hz: float = 1.0,
@@ -141,7 +142,9 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int,
     from them and the constraints the number of rigid modes the supports allow is computed.
     A mode below ``rigid_tol_hz`` is a zero-frequency mode. ``free_motions`` adds zero modes
     that are meant to be there although the supports hold (e.g. a car sliding on frictionless
-    contact patches).
+    contact patches). One BLAS thread: the dense products after the eigensolver (the
+    effective masses) took 0.24 s instead of a millisecond on two OpenBLAS threads when the
+    other core was busy.
     """
     red = reduction or _identity(K.shape[0])
     Kr, Mr = red.reduce_matrix(K), red.reduce_matrix(M)
