@@ -160,6 +160,19 @@ def cli(r):
     return "; ".join(out)
 
 
+def study(r):
+    t, b = r["this"], r.get("baseline")
+    w = t.get("summary_wall_s") or {}
+    out = (f"**{t['best_wall_s']:.1f} s** wall, {t['cpu_s_of_best']:.1f} s CPU (own total "
+           f"{_f(w.get('total'), '.1f')} s: "
+           + ", ".join(f"{k.replace('_', ' ')} {v:.2f}" for k, v in w.items() if k != "total")
+           + ")")
+    if b:
+        out += (f"; the baseline tree {b['best_wall_s']:.1f} s wall, {b['cpu_s_of_best']:.1f} s "
+                f"CPU: **{r['speedup_wall']:.2f}x** wall, {r['speedup_cpu']:.2f}x CPU")
+    return out
+
+
 def generic(r):
     return "see the JSON"
 
@@ -203,6 +216,9 @@ SPECS = {
                               "evaluation, SLSQP", "its tubes only", optimise),
     "cli_speed": ("`cli_speed.py`", "the README's commands end to end", "`chassisfe --help`",
                   cli),
+    "study_speed": ("`study_speed.py --baseline SRC`", "`chassisfe study examples/fsae2012` "
+                    "(5 variants), bytecode cached", "the baseline tree (e1591e8), "
+                    "alternately", study),
 }
 def mbd(r):
     d, f = r["default_module"], r["fast_module"]
