@@ -68,9 +68,12 @@ def factor_symmetric(A: sp.spmatrix) -> spla.SuperLU:
                      options={"SymmetricMode": True})
 
 
+@one_blas_thread
 def solve_static(K: sp.spmatrix, F: np.ndarray, reduction: Reduction | None = None,
                  labels=None) -> np.ndarray:
-    """Displacements (n_dof,) or (n_dof, n_cases) for loads F of the same shape."""
+    """Displacements (n_dof,) or (n_dof, n_cases) for loads F of the same shape (one BLAS
+    thread: SuperLU's solve of many load cases took 16x longer per case on two OpenBLAS
+    threads than on one when the other core was busy, 20 against 1.2 ms for 14 000 DOF)."""
     red = reduction or _identity(K.shape[0])
     Kr = red.reduce_matrix(K)
     Fr = red.reduce_load(F, K)
@@ -128,6 +131,7 @@ def expected_rigid_modes(reduction: Reduction, rigid_fields: np.ndarray) -> int:
     return int(6 - np.sum(s > 1e-8 * scale * np.sqrt(len(rigid_fields))))
 
 
+@one_blas_thread
 def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int,
                 reduction: Reduction | None = None, rigid_fields: np.ndarray | None = None,
                 labels=None, rigid_tol_hz: float = 0.05, shift_hz: float = 1.0,
@@ -138,7 +142,9 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n_modes: int,
     from them and the constraints the number of rigid modes the supports allow is computed.
     A mode below ``rigid_tol_hz`` is a zero-frequency mode. ``free_motions`` adds zero modes
     that are meant to be there although the supports hold (e.g. a car sliding on frictionless
-    contact patches).
+    contact patches). One BLAS thread: the dense products after the eigensolver (the
+    effective masses) took 0.24 s instead of a millisecond on two OpenBLAS threads when the
+    other core was busy.
     """
     red = reduction or _identity(K.shape[0])
     Kr, Mr = red.reduce_matrix(K), red.reduce_matrix(M)
@@ -201,11 +207,11 @@ def _shift_invert(Ka, Ma, k, sigma, dense_below=300):
         order = np.argsort(w2)[:k]
         return w2[order], vecs[:, order]
     try:
-        lu = factor_symmetric(Ka - sigma * Ma)
-        opinv = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
-        # one BLAS thread: ARPACK's small dense steps gain nothing from a second thread,
-        # and lose a lot when the other core is busy
+        # one BLAS thread (the factorisation too): ARPACK's small dense steps gain nothing
+        # from a second thread, and lose a lot when the other core is busy
         with threadpool_limits(1, "blas"):
+            lu = factor_symmetric(Ka - sigma * Ma)
+            opinv = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
             return spla.eigsh(Ka, k=min(k, n - 2), M=Ma, sigma=sigma, which="LM", OPinv=opinv,
                               v0=start_vector(n))
     except (RuntimeError, spla.ArpackError) as exc:
