@@ -12,18 +12,34 @@ from ._lazy import lazy_names  # noqa: E402
 # Resolved on first use (PEP 562), so that ``import chassisfe`` (and the CLI, which needs only
 # the command it runs) does not import the multibody engine, xarray and matplotlib.
 _API = {
-    "BumpOptions": ("manoeuvres.bump", "BumpOptions"),
-    "bump": ("manoeuvres.bump", "run"),
-    "modal": ("analyses.modal.free_free", "run_free_free"),
-    "TurnOptions": ("manoeuvres.turn", "TurnOptions"),
-    "turn": ("manoeuvres.turn", "run"),
-    "twist": ("analyses.statics.twist", "run"),
-    "MeshOptions": ("fe.mesh", "MeshOptions"),
     "load_vehicle": ("io.vehicle_folder", "load_vehicle"),
+    "MeshOptions": ("fe.mesh", "MeshOptions"),
+    # the chassis studies
+    "twist": ("analyses.statics.twist", "run"),
+    "modal": ("analyses.modal.free_free", "run_free_free"),
+    "suspension_modal": ("analyses.modal.on_suspension", "run"),
+    # the manoeuvres: a spec each (SI, checked), run by ``simulate(vehicle, spec)``; by name in
+    # MANOEUVRES (the registry ``chassisfe loads --manoeuvres`` reads)
+    "simulate": ("manoeuvres.simulate", "simulate"),
+    "MANOEUVRES": ("manoeuvres.registry", "MANOEUVRES"),
+    "BumpOptions": ("manoeuvres.bump", "BumpOptions"),
+    "TurnOptions": ("manoeuvres.turn", "TurnOptions"),
+    "BrakingOptions": ("manoeuvres.braking", "BrakingOptions"),
+    "LaunchOptions": ("manoeuvres.launch", "LaunchOptions"),
+    "SkidpadOptions": ("manoeuvres.skidpad", "SkidpadOptions"),
+    "BrakingInTurnOptions": ("manoeuvres.skidpad", "BrakingInTurnOptions"),
+    "bump": ("manoeuvres.bump", "run"),
+    "turn": ("manoeuvres.turn", "run"),
+    # the design chain: load cases, strength, optimisation
+    "loads": ("analyses.loads.study", "run"),
+    "load_loadcases": ("io.loadcases_file", "load_loadcases"),
+    "strength": ("analyses.strength.study", "run"),
+    "load_design": ("io.design_file", "load_design"),
+    "OptimiseOptions": ("analyses.design.optimise", "OptimiseOptions"),
+    "optimise": ("analyses.design.optimise", "run"),
 }
 
-__all__ = ["__version__", "load_vehicle", "modal", "twist", "bump", "turn", "BumpOptions",
-           "TurnOptions", "MeshOptions"]
+__all__ = ["__version__", *_API]
 
 
 __getattr__, __dir__ = lazy_names(globals(), _API)
