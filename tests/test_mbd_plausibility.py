@@ -1,4 +1,5 @@
-"""What no suspension does, checked on every manoeuvre (``mbd/records.plausibility_events``) and
+"""What no suspension does, checked on every manoeuvre (``manoeuvres/records.plausibility_events``)
+and
 refused where it would become a load case (docs/multibody.md, "Checks on the loads"):
 
 - a pickup moment beyond the largest pickup force of its instant times the frame's size (the

@@ -15,10 +15,11 @@ import numpy as np
 import pytest
 
 from chassisfe.analyses.testdata.correlation import measured_series, synthetic_log
-from chassisfe.analyses.testdata.logged_inputs import (ANGLE_MARGIN, launch_inputs,
+from chassisfe.analyses.testdata.logged_inputs import (ANGLE_MARGIN, braking_inputs, launch_inputs,
                                                        skidpad_inputs, turn_inputs)
 from chassisfe.analyses.testdata.recreations import CorrelateOptions, manoeuvre_options
 from chassisfe.analyses.testdata.signals import Series
+from chassisfe.manoeuvres.braking import BrakingOptions
 from chassisfe.manoeuvres.turn import TurnOptions, run as run_turn, steering_input
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.channel_map import load_channel_map
@@ -98,3 +99,21 @@ def test_skidpad_read_off_speed_and_yaw_rate(tmp_path):
     assert abs(got.radius) == pytest.approx(9.125, rel=1e-3)
     turned = 10.0 / 9.125 * (4.0 - 0.01 - 1.25)         # the yaw from 1 s to the end
     assert got.angle == pytest.approx(min(ANGLE_MARGIN * turned, math.radians(70)), rel=0.01)
+
+
+def test_braking_read_off_a_speed_trace_and_recreated_as_the_braking(tmp_path):
+    """Ramp to 10 m/s at 5 m/s^2 (from 1 s), hold, brake at 9 m/s^2 from 3.5 s to 2 m/s, roll
+    on: the braking's start, speed, deceleration and end speed, and the recreated run is the
+    braking of the registry at those values."""
+    cmap = _map(tmp_path, "braking", "  Speed: {quantity: speed}\n")
+    t = np.arange(0.0, 5.5, 0.01)
+    v = np.clip(5.0 * (t - 1.0), 0.0, 10.0) - 9.0 * np.clip(t - 3.5, 0.0, 8.0 / 9.0)
+    series = {"Speed": Series("Speed", "", "m/s", t, v)}
+    got = braking_inputs(series, cmap)
+    assert got.speed == pytest.approx(10.0, abs=0.05)
+    assert got.start == pytest.approx(3.5, abs=0.05)
+    assert got.decel == pytest.approx(9.0, rel=0.03)
+    assert got.end_speed == pytest.approx(2.0, abs=0.1)
+    opts = manoeuvre_options(None, series, cmap, CorrelateOptions(model_kwargs=COARSE))
+    assert isinstance(opts, BrakingOptions)
+    assert (opts.speed, opts.decel, opts.end_speed) == (got.speed, got.decel, got.end_speed)

@@ -2,7 +2,7 @@
 manoeuvres ``manoeuvres/braking.py``, ``manoeuvres/launch.py``, ``manoeuvres/skidpad.py``):
 
 - :func:`prepare_wheels`: the rack as the steering hold's offset and the uprights' coordinates
-  recorded (``mbd/turn.prepare_turn``), a wheel at every corner with its sensors
+  recorded (``manoeuvres/connector_turn.prepare_turn``), a wheel at every corner with its sensors
   (``manoeuvres/tyres/wheels.py``), and the tyre's items (``manoeuvres/tyres/models.py``: for the
   slip tyre the Magic
   Formula loads and the rear-wheel speed controller, ``manoeuvres/tyres/force.py``);

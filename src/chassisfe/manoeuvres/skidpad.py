@@ -9,10 +9,10 @@ then the **turn**: the rack ramps over ``steer_time`` to the Eq. 6.4 travel for 
 (the feed-forward) while the steering controller (``drivers.YawRateSteering``) corrects the
 steer on the yaw-rate error against v / R: the path's radius is held, whatever the slip
 angles need. The speed controller keeps the speed. The turn lasts until the car has yawed by
-``angle`` (at most 80 deg on wheels, ``mbd/wheels.MAX_YAW``).
+``angle`` (at most 80 deg on wheels, ``manoeuvres/tyres/wheels.MAX_YAW``).
 
 **Braking in a turn** (:class:`BrakingInTurnOptions`): the skidpad state, then the brakes
-(``mbd/braking.add_braking``) at a target deceleration while the steering controller holds
+(``manoeuvres/braking.add_braking``) at a target deceleration while the steering controller holds
 the radius; events for combined slip beyond the friction ellipse (``combined_slip``: the
 tyres' (F_x / F_x,peak)^2 + (F_y / F_y,peak)^2 above 0.98 at their load), wheel lock and lift.
 """

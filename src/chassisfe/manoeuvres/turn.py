@@ -91,7 +91,8 @@ class TurnOptions(ManoeuvreOptions):
                              field="angle")
 
     def resolved(self) -> "TurnOptions":
-        """These options with the tyre's defaults (``mbd/tyres.TurnDefaults``) where a field
+        """These options with the tyre's defaults (``manoeuvres/tyres/models.TurnDefaults``) where
+        a field
         is None; the fields themselves stay as given, so ``replace(options, tyre=...)`` takes
         the new tyre's defaults."""
         d = TYRES[self.tyre].defaults

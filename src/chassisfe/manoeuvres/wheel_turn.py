@@ -1,6 +1,6 @@
 """Constant-radius turns on spinning wheels (``manoeuvres/tyres/wheels.py``).
 
-**Rolling tyre** (thesis 6.2.2, Tables 6.6-6.8), ``mbd/tyres.RollingTyre``:
+**Rolling tyre** (thesis 6.2.2, Tables 6.6-6.8), ``manoeuvres/tyres/models.RollingTyre``:
 
 1. **gravity**: the static settle on the connector tyres, as in the bump (a rolling disc cannot
    be settled statically in exudyn); the wheels' spin locked; then **release**
@@ -21,7 +21,8 @@
    wheels speeds no rigid car rolls at: the no-slip discs fight and slide), each turned into
    omega = v_wc / r; then both are held until the car has gone ``angle`` round the circle.
 
-**Slip tyre** (7.2.1), ``mbd/tyres.SlipTyre``: the same settle, release and switch, but the discs
+**Slip tyre** (7.2.1), ``manoeuvres/tyres/models.SlipTyre``: the same settle, release and switch,
+but the discs
 stay off: the slip tyre of ``manoeuvres/tyres/force.py`` (vertical load from the penetration, Magic
 Formula forces at the contact point) acts on each wheel; the rear wheels are driven by a torque
 from a speed controller

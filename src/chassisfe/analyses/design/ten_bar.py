@@ -12,7 +12,7 @@ alone.
 The bars are ``fe/truss.py`` elements, the stiffness a ``fe/parametric.LinearFamily`` in the
 areas, the stress and displacement constraints' gradients by the adjoint (one factorisation,
 one solve per constraint: d h / d A_j = -lambda^T K_j u), the optimiser
-``analyses/optimise.minimise`` (SLSQP) as for the chassis. Units: lb, in, psi.
+``analyses/design/optimise.minimise`` (SLSQP) as for the chassis. Units: lb, in, psi.
 """
 
 from __future__ import annotations

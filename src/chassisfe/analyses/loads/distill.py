@@ -25,7 +25,7 @@ multibody vehicle it ran on (``result.vehicle_mbd``), after the run:
    chassis ties to its tube or bracket; on the condensed chassis it acts at the frame node its
    marker is anchored to, with the lever (``mbd/offframe.py``);
    a run with a pickup moment beyond the largest pickup force of its instant times the
-   frame's size is refused (``mbd/records.implausible_moments``: a redundant pair of rigid
+   frame's size is refused (``manoeuvres/records.implausible_moments``: a redundant pair of rigid
    markers on too coarse a mesh, the rack's two mounts at 1 element per member, took
    +-7.8e11 N m, which balanced and gave strength RF 7e-11);
 3. **the balance**: the recorded frame acceleration balances the recorded loads only to the

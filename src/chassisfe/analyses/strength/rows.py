@@ -10,7 +10,7 @@ yield utilisation is ``von_mises_mpa`` at the governing point of the governing s
 global; z = x cross y) on the cut face whose outward normal is +x; the point is
 ``point_deg`` from y towards z (``point_direction`` global); the stress components
 ``sigma_axial_mpa`` + ``sigma_bending_mpa`` = sigma and ``tau_torsion_mpa`` +
-``tau_shear_mpa`` = tau there (analyses/strength.Station), von Mises sqrt(sigma^2 +
+``tau_shear_mpa`` = tau there (analyses/strength/study.Station), von Mises sqrt(sigma^2 +
 3 tau^2). The buckling utilisation is |``axial_n``| (the most compressive axial force, 0 in
 tension) over ``buckling_load_n`` (Euler/Johnson from ``od_mm``, ``wall_mm``, ``e_gpa``,
 ``yield_mpa`` and ``buckling_length_m`` = K ``length_m``).
@@ -33,7 +33,7 @@ import numpy as np
 from ...fe.failure import criterion_terms
 from ...model.layup import lookup_material
 
-#: which allowable a tube station used (analyses/strength.Station.allowable indexes it)
+#: which allowable a tube station used (analyses/strength/study.Station.allowable indexes it)
 ALLOWABLES = ("yield", "welded yield", "yield (no welded value)")
 STIFFNESS_KINDS = ("twist",)
 

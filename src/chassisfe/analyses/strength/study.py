@@ -20,7 +20,7 @@ rectangular or other section is listed as not checked. Per member and case the g
 station (the element end of the largest yield utilisation) is kept with its section forces,
 stress components and allowable (``Station``), so that a row can be redone by hand.
 
-A stiffness case (the Table 4.1 twist; analyses/strength_rows.case_type) is checked and
+A stiffness case (the Table 4.1 twist; analyses/strength/rows.case_type) is checked and
 reported like the others, but the minimum, the critical cases and the failing members are
 those of the strength cases (the design load cases) only.
 

@@ -1,6 +1,7 @@
 """The manoeuvre inputs a log implies (docs/testdata.md): speed, steering and yaw read off the
-logged channels (after the map's processing, ``analyses/signals.process``), for the recreated
-turn, skidpad and launch of ``analyses/testdata/recreations.py``.
+logged channels (after the map's processing, ``analyses/testdata/signals.process``), for the
+recreated
+turn, skidpad, launch and braking of ``analyses/testdata/recreations.py``.
 
 - **Speed**: the speed channels' mean, else the mean of the front wheel speeds (free rolling
   on this rear-driven model; the driven rear wheels slip in a launch).
@@ -21,6 +22,10 @@ turn, skidpad and launch of ``analyses/testdata/recreations.py``.
 - **Launch**: a = dv/dt of the processed speed; the launch is the longest run of samples with
   a > a_max / 2, started back to where a last fell below a_max / 4; its speed there v_0 and its
   length ``launch_time``.
+- **Braking**: the same on -a: the braking is the longest run of samples with a < a_min / 2,
+  started back to where a last rose above a_min / 4; its speed there v_0, its deceleration
+  the mean of -a over the run (``decel``) and the speed at its end (``end_speed``, at least
+  the 1 m/s the slip tyre's regularised slips allow).
 
 The speed in a turn or skidpad is the mean from the steering's start to the end of the log.
 """
@@ -55,6 +60,8 @@ class LoggedInputs:
     steer_time: float | None = None
     rack: float | None = None
     launch_time: float | None = None
+    decel: float | None = None           # of a braking (m/s^2, > 0)
+    end_speed: float | None = None       # of a braking
 
     @property
     def direction(self) -> str:
@@ -165,3 +172,24 @@ def launch_inputs(series: dict[str, Series], cmap: ChannelMap) -> LoggedInputs:
         i0 = int(below[-1]) + 1
     return LoggedInputs(float(v.values[i0]), float(v.time[i0]),
                         launch_time=float(v.time[i1] - v.time[i0]))
+
+
+def braking_inputs(series: dict[str, Series], cmap: ChannelMap) -> LoggedInputs:
+    """Start speed, start, deceleration and end speed of the braking (module docstring)."""
+    v = speed_history(series, cmap)
+    a = np.gradient(v.values, v.time)
+    a_min = a.min()
+    if not a_min < 0:
+        raise InputError("the logged speed never falls: no braking to recreate",
+                         file=cmap.file, field="channels")
+    below = np.r_[False, a < 0.5 * a_min, False]
+    edges = np.flatnonzero(np.diff(below.astype(int)))
+    starts, ends = edges[::2], edges[1::2]                 # runs [start, end)
+    k = int(np.argmax(ends - starts))
+    i0, i1 = starts[k], ends[k] - 1
+    core = -float(np.mean(a[i0:i1 + 1]))
+    above = np.flatnonzero(a[:i0] > 0.25 * a_min)
+    if len(above):
+        i0 = int(above[-1]) + 1
+    return LoggedInputs(float(v.values[i0]), float(v.time[i0]), decel=core,
+                        end_speed=max(float(v.values[i1]), 1.0))

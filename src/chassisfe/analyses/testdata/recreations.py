@@ -10,7 +10,9 @@ as a history Dataset the correlation compares (``analyses/testdata/correlation.p
 - ``skidpad``: the skidpad of ``manoeuvres/skidpad.py`` at the logged speed on the logged
   path's radius (speed over yaw rate), the logged angle and steer ramp;
 - ``launch``: the launch of ``manoeuvres/launch.py`` from the logged speed at its start, for
-  the logged launch's length.
+  the logged launch's length;
+- ``braking``: the braking of ``manoeuvres/braking.py`` from the logged speed at its start at
+  the logged deceleration, to the logged end speed.
 
 Each approaches as its manoeuvre does (a ramp to the speed and a hold; ``ramp_time`` and
 ``hold_time`` of :class:`CorrelateOptions`, or the manoeuvre's own when None); the compared
@@ -55,11 +57,13 @@ from ...model.loadcases import GRAVITY_SAE
 from ...model.testlog import ChannelMap
 from ...model.vehicle import Vehicle
 from ..statics import twist
+from ...manoeuvres.braking import BrakingOptions
 from ...manoeuvres.bump import BumpOptions, run as run_bump
 from ...manoeuvres.launch import LaunchOptions
 from ...manoeuvres.simulate import simulate
 from ...manoeuvres.skidpad import SkidpadOptions
-from .logged_inputs import launch_inputs, skidpad_inputs, turn_angle, turn_inputs
+from .logged_inputs import (braking_inputs, launch_inputs, skidpad_inputs, turn_angle,
+                            turn_inputs)
 from .signals import Series
 from .strain_gauges import frame_block, gauge_strains, modal_strains, sites_for
 from ...manoeuvres.turn import TurnOptions
@@ -121,7 +125,8 @@ def _completed(result):
 
 def manoeuvre_options(vehicle: Vehicle, series: dict[str, Series], cmap: ChannelMap,
                       options: CorrelateOptions):
-    """The options of the turn, skidpad or launch the log implies (module docstring)."""
+    """The options of the turn, skidpad, launch or braking the log implies (module
+    docstring)."""
     kind = cmap.test.kind
     if kind == "turn":
         got = turn_inputs(series, cmap, vehicle)
@@ -140,13 +145,17 @@ def manoeuvre_options(vehicle: Vehicle, series: dict[str, Series], cmap: Channel
         got = launch_inputs(series, cmap)
         return LaunchOptions(speed=got.speed, launch_time=got.launch_time,
                              **options.approach(1.0, 0.3))
+    if kind == "braking":
+        got = braking_inputs(series, cmap)
+        return BrakingOptions(speed=got.speed, decel=got.decel, end_speed=got.end_speed,
+                              **options.approach(2.0, 0.3))
     raise InputError(f"test kind {kind!r} is not a manoeuvre from logged inputs",
                      file=cmap.file, field="test.kind")
 
 
 def recreate_manoeuvre(vehicle: Vehicle, series: dict[str, Series], cmap: ChannelMap,
                        options: CorrelateOptions, progress=None):
-    """The turn, skidpad or launch at the logged inputs; the ManoeuvreResult."""
+    """The turn, skidpad, launch or braking at the logged inputs; the ManoeuvreResult."""
     opts = manoeuvre_options(vehicle, series, cmap, options)
     return _completed(simulate(vehicle, opts, progress))
 
@@ -236,7 +245,7 @@ def run_test(vehicle: Vehicle, series: dict[str, Series], cmap: ChannelMap,
     if kind == "bump":
         speed = logged_speed(series, cmap)
         return with_gauges(recreate(vehicle, speed, cmap, options, progress), cmap)
-    if kind in ("turn", "skidpad", "launch"):
+    if kind in ("turn", "skidpad", "launch", "braking"):
         return with_gauges(recreate_manoeuvre(vehicle, series, cmap, options, progress), cmap)
     raise InputError(f"test kind {kind!r} is not recreated", file=cmap.file,
                      field="test.kind")

@@ -40,7 +40,7 @@ from .wheels import ContactHistory, Wheel, WheelOptions, contact_history, switch
 @dataclass(frozen=True)
 class TurnDefaults:
     """A tyre's turn settings where the user gives none: rack ramp (s), turn angle (deg,
-    at most 80 on wheels, ``mbd/wheels.MAX_YAW``), turn step and ramp step (s)."""
+    at most 80 on wheels, ``manoeuvres/tyres/wheels.MAX_YAW``), turn step and ramp step (s)."""
 
     steer_time: float
     angle_deg: float
