@@ -59,24 +59,25 @@ class ConnectorTurn:
     steering input (m, from the calibration); ``angle`` the turn (rad) of the car's centre line
     on its circle."""
 
+    # what the turn's spec gives (manoeuvres/turn.TurnOptions, the defaults there)
     speed: float
     radius: float
     rack_travel: float
-    angle: float = math.pi / 2
-    ramp_time: float = 5.0
-    hold_time: float = 4.5
-    steer_time: float = 0.5
-    blend: float = 0.1
+    angle: float
+    ramp_time: float
+    hold_time: float
+    steer_time: float
+    blend: float
+    ramp_step: float
+    turn_step: float
+    kinematics: Kinematics
     gravity_time: float = 1.0
     load_steps: int = 2
-    ramp_step: float = 0.02
-    turn_step: float = 0.005
     # a new Jacobian when an iteration contracts by less than 4x or after 4 (the yawing car
     # ages it), tolerance 1e-5 instead of 1e-6: the quick turn of benchmarks/turn_speed.py
     # took 1431 Newton iterations instead of 1896, roll and peak pickup loads within 2e-5
     solver: SolverSettings = SolverSettings(newton_contractivity=0.25, newton_iterations=4,
                                             newton_tolerance=1e-5)
-    kinematics: Kinematics = "rigid"
     name: str = "connector-tyre turn"
 
     @property

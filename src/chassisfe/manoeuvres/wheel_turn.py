@@ -99,22 +99,23 @@ class WheelTurn:
     ``kinematics``
     the front wheel speeds of a kinematic tyre (``manoeuvres/connector_turn.py``)."""
 
+    # what the turn's spec gives (manoeuvres/turn.TurnOptions, the defaults there)
     speed: float
     radius: float
     rack_travel: float
     steer: SteerTable
     tyre: TyreModel
-    angle: float = math.pi / 3
-    ramp_time: float = 5.0
-    hold_time: float = 4.5
-    steer_time: float = 1.0
+    angle: float
+    ramp_time: float
+    hold_time: float
+    steer_time: float
+    ramp_step: float
+    turn_step: float
+    kinematics: Kinematics
+    steering: Steering
     gravity_time: float = 1.0
     load_steps: int = 2
-    ramp_step: float = 0.02
-    turn_step: float = 0.01
     release_time: float = 0.8
-    kinematics: Kinematics = "rigid"
-    steering: Steering = "fixed"
     gains: SteeringGains = SteeringGains()
     newton: SolverSettings = TURN_NEWTON
 
