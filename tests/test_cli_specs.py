@@ -130,6 +130,9 @@ def test_the_option_default_is_the_spec_default(command, option):
         assert default is None, (command, option, default)
         return
     want = _field(spec(), field)
+    if default is None and want is not None and convert is same:
+        return           # None: the spec's own default (the command leaves the field out;
+                         # test_the_command_without_options_builds_the_spec_defaults checks it)
     got = convert(default)
     assert got == pytest.approx(want) if isinstance(want, float) else got == want, (
         f"{command} {option} {default!r} -> {got!r}, the spec's {field} is {want!r}")

@@ -29,12 +29,17 @@ VEHICLE = typer.Argument(..., help="vehicle folder (vehicle.yaml, suspension.yam
 # the options every critical manoeuvre shares (one declaration each, used as defaults)
 VARIANT = typer.Option("base", help="chassis variant")
 MODES = typer.Option(None, help="fixed-interface chassis modes (Craig-Bampton; the basis "
-                     "adds its static-correction columns); default: those below 1 / (25 h) "
-                     "for the smallest time step h (docs/multibody.md)")
+                     "adds its static-correction columns); default: the manoeuvre's, 20 on "
+                     "the slip tyre (docs/multibody.md)")
 ORDER = typer.Option(2, help="chassis beam order: 1 or 2")
 ELEMENTS = typer.Option(4, help="chassis elements per member")
 NO_OCCUPANTS = typer.Option(False, "--no-occupants", help="leave the driver and engine out")
 DIRECTION = typer.Option("right", help="right or left")
+
+
+def _modes(modes: int | None) -> dict:
+    """``n_modes`` if given, else nothing: the spec's own default."""
+    return {} if modes is None else {"n_modes": modes}
 
 
 def _mesh(order: int, elements: int) -> MeshOptions:
@@ -113,7 +118,7 @@ def register(app: typer.Typer) -> None:
         front/rear bias. Events: wheel lock, friction limit, wheel lift."""
         _execute(example, variant, no_occupants, out, lambda analysis: analysis.BrakingOptions(
             speed=speed, decel=decel_g * G, bias=bias, end_speed=end_speed, ramp_time=ramp,
-            hold_time=hold, n_modes=modes, mesh=_mesh(order, elements)), "braking",
+            hold_time=hold, **_modes(modes), mesh=_mesh(order, elements)), "braking",
             lambda s: f"steady deceleration {_fmt(s.get('steady_deceleration_g'), ' g')} "
                       f"(target {s['target_deceleration_g']:.3f} g)")
 
@@ -139,7 +144,7 @@ def register(app: typer.Typer) -> None:
         launch_time = renamed(launch_time, time, "--launch-time", "--time", 1.5)
         _execute(example, variant, no_occupants, out, lambda analysis: analysis.LaunchOptions(
             speed=speed, launch_time=launch_time, max_torque=max_torque, ramp_time=ramp,
-            hold_time=hold, n_modes=modes, mesh=_mesh(order, elements)), "launch",
+            hold_time=hold, **_modes(modes), mesh=_mesh(order, elements)), "launch",
             lambda s: f"steady acceleration {_fmt(s.get('steady_acceleration_g'), ' g')} "
                       f"(expected {s['expected']['acceleration_m_per_s2'] / G:.3f} g), rear "
                       f"slip {_fmt(s.get('steady_rear_slip_ratio'))} (peak "
@@ -152,7 +157,7 @@ def register(app: typer.Typer) -> None:
         if speed is not None:                  # None: sqrt(margin mu_y g R), the spec's default
             more.update(speed=speed, auto_speed=False)
         return cls(radius=radius, direction=direction, margin=margin, ramp_time=ramp,
-                   hold_time=hold, n_modes=modes, mesh=_mesh(order, elements), **more)
+                   hold_time=hold, **_modes(modes), mesh=_mesh(order, elements), **more)
 
     def lateral(s) -> str:
         st = s.get("steady") or {}

@@ -32,6 +32,12 @@ class StraightLine(ManoeuvreOptions):
     solver starts from; ``speed_at(t)`` and ``target_accel(t)`` the speed controller's
     target."""
 
+    # 20 fixed-interface chassis modes, not the rule's count: at these 5-10 ms steps the rule
+    # (f < 1 / (25 h)) keeps none, and the basis of static-correction columns alone grows a
+    # response at the end of braking in a turn that 20 modes do not show (examples/fsae2012
+    # at the defaults: the largest pickup load at t = 5.495 s 1437 N against 1019 N, the FFRF
+    # field's dynamic part 0.58 against 0.19; earlier instants within 1 %)
+    n_modes: int | None = 20
     speed: float = 10.0
     ramp_time: float = 2.0
     hold_time: float = 0.3
