@@ -94,11 +94,11 @@ SET_ONLY = {
     "launch": {"launch_step", "slip_tau", "steady_delay", "ramp_step", "v_low",
                "gravity_time", "load_steps", "release_time", "chassis_damping",
                "fast_module", "all_pickups"},
-    "skidpad": {"speed", "steer_time", "turn_step", "steady_delay", "rack_travel",
+    "skidpad": {"speed", "steer_time", "turn_step", "steady_delay",
                 "ramp_step", "v_low", "gravity_time", "load_steps", "release_time",
                 "chassis_damping", "fast_module", "all_pickups"},
     "turn-braking": {"speed", "angle", "steer_time", "turn_step", "steady_delay",
-                     "rack_travel", "end_speed", "onset", "brake_step", "lock_slip",
+                     "end_speed", "onset", "brake_step", "lock_slip",
                      "combined_limit", "ramp_step", "v_low", "gravity_time", "load_steps",
                      "release_time", "chassis_damping", "fast_module", "all_pickups"},
 }

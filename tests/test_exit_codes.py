@@ -75,6 +75,9 @@ BAD_LOADS = [
     (["--manoeuvres", "bump", "--set", "braking.decel=5"], "--set braking.decel"),
     (["--manoeuvres", "braking", "--set", "braking.bias=2"], "--set braking.bias"),
     (["--manoeuvres", "turn", "--set", "turn.direction=up"], "--set turn.direction"),
+    # what resolve(vehicle) fills in is not the user's to set
+    (["--manoeuvres", "skidpad", "--set", "skidpad.rack_travel=0.01"],
+     "--set skidpad.rack_travel"),
     (["--manoeuvres", "bump", "--set", "bump.mesh=3"], "--set bump.mesh"),
     (["--manoeuvres", "bump,nosuch"], "--manoeuvres"),
     (["--sweep", "speed=8,11"], "--sweep"),

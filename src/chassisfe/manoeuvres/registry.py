@@ -50,9 +50,12 @@ class ManoeuvreSpec:
     implies: Mapping[str, Mapping[str, object]] = field(default_factory=dict)
 
     def fields(self) -> dict[str, object]:
-        """Field name -> its type (resolved annotations of the options dataclass)."""
+        """Field name -> its type (resolved annotations of the options dataclass); not the
+        fields ``resolve(vehicle)`` fills in (``metadata={"resolved": True}``: a rack travel
+        set by hand would be overwritten), nor those not given at construction."""
         hints = typing.get_type_hints(self.options)
-        return {f.name: hints[f.name] for f in dataclasses.fields(self.options)}
+        return {f.name: hints[f.name] for f in dataclasses.fields(self.options)
+                if f.init and not f.metadata.get("resolved")}
 
     def value(self, name: str, value):
         """``value`` checked (and converted: an int where a float belongs, "none" for an

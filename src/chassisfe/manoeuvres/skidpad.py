@@ -37,7 +37,7 @@ from .on_wheels import (ROLLING, acceleration_variables, chassis_acceleration, c
                         prepare_wheels, static_axles, straight_phases)
 from .runner import Event, Phase, RunRecord, Variable, peak_pickup_loads
 from .simulate import check_positive
-from .straight_line import StraightLine, check_fraction
+from .straight_line import RESOLVED, StraightLine, check_fraction
 from .tyres.force import SpeedController
 from .turn import steer_table, steering_input
 from .tyres.wheels import MAX_YAW
@@ -71,8 +71,8 @@ class SkidpadOptions(StraightLine):
     turn_step: float = 0.01
     steady_delay: float = 0.3
     gains: SteeringGains = SteeringGains()
-    rack_travel: float = 0.0
-    steer: SteerTable | None = None
+    rack_travel: float = field(default=0.0, metadata=RESOLVED)
+    steer: SteerTable | None = field(default=None, metadata=RESOLVED)
     state: dict = field(default_factory=dict, init=False, compare=False, repr=False)
     name: ClassVar[str] = "skidpad"
 

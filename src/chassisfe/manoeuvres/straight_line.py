@@ -12,7 +12,7 @@ before anything is built.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -23,6 +23,10 @@ from .on_wheels import WHEEL_NEWTON
 from .settle import RELEASE_TIME
 from .simulate import ManoeuvreOptions, check_positive
 from .tyres.models import SlipTyre
+
+#: the metadata of a field :meth:`StraightLine.resolve` fills in from the vehicle: not settable
+#: from the command line (``manoeuvres/registry.ManoeuvreSpec.fields``)
+RESOLVED = {"resolved": True}
 
 
 @dataclass(frozen=True)
@@ -47,7 +51,7 @@ class StraightLine(ManoeuvreOptions):
     load_steps: int = 2
     release_time: float = 0.8
     newton: SolverSettings = WHEEL_NEWTON
-    tyre: SlipTyre | None = None
+    tyre: SlipTyre | None = field(default=None, metadata=RESOLVED)
 
     def __post_init__(self):
         super().__post_init__()
