@@ -67,12 +67,14 @@ class LinearFamily:
         return (self.D.T @ W)[1:]
 
     def restrict(self, keep: np.ndarray) -> "LinearFamily":
-        """The same family on the DOFs ``keep`` (rows and columns)."""
+        """The same family on the DOFs ``keep`` (rows and columns), in ``keep``'s order (a
+        permutation, e.g. a fill-reducing one: ``fe.solvers.symmetric_order``)."""
         new = copy.copy(self)
         where = np.full(self.n, -1)
         where[keep] = np.arange(len(keep))
         r, c = where[self.rows], where[self.cols]
         sel = np.flatnonzero((r >= 0) & (c >= 0))
+        sel = sel[np.lexsort((r[sel], c[sel]))]          # CSC order (kept if keep ascends)
         new.n = len(keep)
         new.rows, new.cols = r[sel], c[sel]
         counts = np.bincount(new.cols, minlength=new.n)

@@ -60,12 +60,21 @@ def start_vector(n: int) -> np.ndarray:
     return np.random.default_rng(20120).uniform(-1.0, 1.0, n)
 
 
-def factor_symmetric(A: sp.spmatrix) -> spla.SuperLU:
+def factor_symmetric(A: sp.spmatrix, ordered: bool = False) -> spla.SuperLU:
     """SuperLU factor of a symmetric matrix that needs no pivoting (SPD, or K - sigma M with
     sigma < 0): symmetric minimum-degree ordering, diagonal pivots (module docstring).
-    Raises RuntimeError on an exactly singular matrix, as ``splu``."""
-    return spla.splu(sp.csc_matrix(A), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                     options={"SymmetricMode": True})
+    ``ordered``: A's rows and columns are already in a fill-reducing order
+    (``symmetric_order``), kept as they are (no ordering computed, a fifth of the time for
+    the 14 000-DOF Semi-monocoque). Raises RuntimeError on an exactly singular matrix, as
+    ``splu``."""
+    return spla.splu(sp.csc_matrix(A), permc_spec="NATURAL" if ordered else "MMD_AT_PLUS_A",
+                     diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+
+
+def symmetric_order(A: sp.spmatrix) -> np.ndarray:
+    """``factor_symmetric``'s pivot order p of A: A[p][:, p] factors with ``ordered=True`` to
+    the same fill, for every matrix of A's pattern (one ordering for a sizing run)."""
+    return np.argsort(factor_symmetric(A).perm_c)
 
 
 @one_blas_thread

@@ -53,7 +53,8 @@ from ...fe.classify import FREE_FREE_KINDS, classify, mode_shares
 from ...fe.mesh import MeshOptions
 from ...fe.parametric import LinearFamily, beam_linear_parts, coo_matrix, zeroed
 from ...fe.shell import ShellBlock
-from ...fe.solvers import expected_rigid_modes, factor_symmetric, start_vector
+from ...fe.solvers import (expected_rigid_modes, factor_symmetric, start_vector,
+                           symmetric_order)
 from ...model.design import Design
 from ...model.layup import Layup
 from ...model.loadcases import LoadCase
@@ -196,7 +197,9 @@ class SizingModel:
             raise InputError("the sizing optimisation needs a free chassis (six rigid-body "
                              "modes)", field="frame")
         self.free = np.setdiff1d(np.arange(len(act)), supports)
-        self.KFf = self.KF.restrict(self.free)
+        # the free DOFs in the factor's pivot order (one ordering: the pattern is fixed)
+        self.pivots = self.free[symmetric_order(self.KF.restrict(self.free).matrix(c0))]
+        self.KFf = self.KF.restrict(self.pivots)
         # loads: F(c) = F0 + M(c) B (the d'Alembert body load through the mass); the body
         # field is a rigid-body field, which every tie and rigid link keeps (B = T B_q)
         centre = model.centre_of_mass()
@@ -337,17 +340,17 @@ class SizingModel:
     def _evaluate(self, x, gradients, panel_c=None):
         c = self.c_of(x, panel_c)
         xt = x[:self.n_tube_x]
-        K, M = self.KF.matrix(c), self.MF.matrix(c)
-        Kf = self.KFf.matrix(c)
+        M = self.MF.matrix(c)
+        Kf = self.KFf.matrix(c)                     # the free DOFs, in pivot order
         F = self.F0 + M @ self.Bq
         Rq = self.Rq
         MR = M @ Rq
         S = Rq.T @ MR
         a = np.linalg.solve(S, Rq.T @ F)
         Fb = F - MR @ a
-        free = self.free
+        free = self.pivots
         try:
-            lu = factor_symmetric(Kf)
+            lu = factor_symmetric(Kf, ordered=True)
         except RuntimeError as exc:
             raise SolverError(f"sizing: the stiffness is singular ({exc})") from None
         q = np.zeros_like(F)
@@ -364,9 +367,9 @@ class SizingModel:
         k_flat = int(np.argmax(values))
         critical = self.tubes.critical(k_flat, gy.shape, gb.shape, self.cases)
         # twist (Table 4.1's supported model)
-        tw = self.twist_model.solve(c)
+        tw = self.twist_model.solve(c, gradients)
         # modes
-        lam, phi, kinds, mode = self._torsion(K, M)
+        lam, phi, kinds, mode = self._torsion(self.KF.matrix(c), M)
         freqs = np.sqrt(np.abs(lam)) / (2 * np.pi)
         ev = Evaluation(x.copy(), self.mass(x, panel_c), tw.twist, tw.bays,
                         float(freqs[mode]), float(ks_value), float(values.max()), freqs, kinds,
@@ -401,8 +404,8 @@ class SizingModel:
         Ra = Rq @ a
         v = np.linalg.solve(S, Rq.T @ (M @ lam))
         Rv = Rq @ v
-        return (self.MF.bilinear(lam - Rv, self.Bq) - self.KF.bilinear(lam, q)
-                - self.MF.bilinear(lam, Ra) + self.MF.bilinear(Rv, Ra))
+        return (self.MF.bilinear(np.hstack([lam - Rv, -lam, Rv]), np.hstack([self.Bq, Ra, Ra]))
+                - self.KF.bilinear(lam, q))
 
     def _torsion(self, K, M):
         n_req = self.n_modes + self.expected_rigid

@@ -18,7 +18,7 @@ import scipy.sparse as sp
 
 from ...errors import SolverError
 from ...fe.parametric import LinearFamily
-from ...fe.solvers import factor_symmetric
+from ...fe.solvers import factor_symmetric, symmetric_order
 from ..statics.twist import supported_model
 
 
@@ -32,6 +32,7 @@ class TwistSolution:
     dtheta: float
     sign: np.ndarray
     bay_d: np.ndarray
+    mu: np.ndarray | None = None         # the stations' adjoints (K_t mu_i = Theta_i^T)
 
 
 class TwistModel:
@@ -49,6 +50,7 @@ class TwistModel:
         KT = LinearFamily(Tt.T @ pad(base.stiffness()) @ Tt,
                           [Tt.T @ pad(kt) @ Tt for kt in kfull])
         act_t = np.flatnonzero(abs(KT.matrix(c0)).sum(axis=1).A1 > 0)
+        act_t = act_t[symmetric_order(KT.restrict(act_t).matrix(c0))]    # pivot order
         self.KT = KT.restrict(act_t)
         Ft = np.zeros(n_t)
         Ft[tmodel.dof("LF", 2)] = design.twist_force_n
@@ -64,6 +66,7 @@ class TwistModel:
         cols = np.concatenate([np.arange(len(stations))] * 2)
         Theta = sp.csr_matrix((vals, (cols, rows)), shape=(len(stations), n_t))
         self.Theta = (Theta @ Tt[:, act_t]).toarray()            # (ns, n_act_t)
+        self.rhs = np.ascontiguousarray(np.column_stack([self.Ft, self.Theta.T]))
         self.station_x = vehicle.station_x()
         x_front = 0.5 * (xyz[centres["LF"], 0] + xyz[centres["RF"], 0])
         x_rear = 0.5 * (xyz[centres["LR"], 0] + xyz[centres["RR"], 0])
@@ -76,12 +79,18 @@ class TwistModel:
                           and max(x[i], x[i + 1]) <= x_front + 1e-9]
         self.bay_names = [f"{stations[i].name}-{stations[i + 1].name}" for i in self.bay_index]
 
-    def solve(self, c: np.ndarray) -> TwistSolution:
+    def solve(self, c: np.ndarray, adjoint: bool = False) -> TwistSolution:
+        """The twist of c; ``adjoint``: the stations' adjoints too (``gradients``), solved
+        with the load in one call."""
         try:
-            lu = factor_symmetric(self.KT.matrix(c))
+            lu = factor_symmetric(self.KT.matrix(c), ordered=True)
         except RuntimeError as exc:
             raise SolverError(f"sizing: the twist model is singular ({exc})") from None
-        q = lu.solve(self.Ft)
+        if adjoint:
+            sol = lu.solve(self.rhs)
+            q, mu = sol[:, 0], sol[:, 1:]
+        else:
+            q, mu = lu.solve(self.Ft), None
         theta = self.Theta @ q
         ends = self.axle_weights @ theta
         dtheta = ends[0] - ends[1]
@@ -89,11 +98,12 @@ class TwistModel:
         sign = np.sign(theta[i0] - theta[i1])
         bay_d = sign * (theta[i0] - theta[i1])
         return TwistSolution(float(self.torque / np.degrees(dtheta)),
-                             self.torque / np.degrees(bay_d), theta, q, lu, dtheta, sign, bay_d)
+                             self.torque / np.degrees(bay_d), theta, q, lu, dtheta, sign, bay_d,
+                             mu)
 
     def gradients(self, s: TwistSolution):
         """d twist / dc (p,) and d bays / dc (p, n_bays)."""
-        mu = s.lu.solve(np.ascontiguousarray(self.Theta.T))
+        mu = s.mu if s.mu is not None else s.lu.solve(np.ascontiguousarray(self.Theta.T))
         dtheta_c = -self.KT.bilinear_columns(mu, np.repeat(s.q[:, None], mu.shape[1], 1))
         dends = dtheta_c @ self.axle_weights.T                  # (p, 2)
         dd = np.degrees(dends[:, 0] - dends[:, 1])
