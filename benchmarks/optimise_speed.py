@@ -1,6 +1,7 @@
 """Speed of the sizing optimisation on the example vehicle (docs/optimisation.md).
 
-    python benchmarks/optimise_speed.py [--json out.json] [--pop 40] [--layups]
+    python benchmarks/optimise_speed.py [--json out.json] [--pop 40] [--layups [--base TREE]
+                                        [--no-continuous]]
 
 At ``chassisfe optimise EXAMPLE``'s defaults: design.yaml, the quasi-static standard states'
 load cases, the default mesh, a population of 40 (``--pop-size``). The JSON goes to
@@ -26,11 +27,16 @@ Measured (wall time, median of repeats):
 the five panel groups' layups, 4 elements per member, 1166 shells) side by side with the same
 car with its tubes only (the panels fixed): ``layups_setup_s``, ``layups_evaluate_s``
 (every sensitivity), ``tubes_evaluate_s``, their ratio, and the continuous SLSQP run
-``layups_continuous_s`` (goal < 2 min).
+``layups_continuous_s`` (goal < 2 min; ``--no-continuous`` skips it). Each evaluation is
+timed in CPU time (``time.process_time``, ``*_cpu_s``) and wall time (``*_s``), medians.
+``--base TREE`` times the same evaluation of another checkout (e.g. the commit before a
+change, ``git worktree add TREE COMMIT``) in a subprocess with TREE's ``src`` alternately
+with this tree's, rounds of 5, at the same load: ``base_layups_evaluate_cpu_s`` and so on.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import time
 from pathlib import Path
@@ -48,6 +54,51 @@ def _median(fn, repeats):
         fn()
         times.append(time.perf_counter() - t0)
     return float(np.median(times))
+
+
+def _times(fn, repeats):
+    """(wall, CPU) seconds of each of ``repeats`` calls."""
+    out = []
+    for _ in range(repeats):
+        t0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        out.append((time.perf_counter() - t0, time.process_time() - c0))
+    return out
+
+
+def _layups_models():
+    from dataclasses import replace
+
+    from chassisfe.analyses.design.sizing import SizingModel
+    from chassisfe.analyses.loads import quasi_static
+    from chassisfe.io.design_file import load_design
+    from chassisfe.io.vehicle_folder import load_vehicle
+
+    vehicle = load_vehicle(EXAMPLE).with_variant("semimonocoque")
+    design = load_design(EXAMPLE / "design_semimonocoque.yaml", vehicle.frame,
+                         [p.name for p in vehicle.panels])
+    cases = [c.load_case for c in quasi_static.run(vehicle).cases]
+    t0 = time.perf_counter()
+    model = SizingModel(vehicle, design, cases)
+    setup = time.perf_counter() - t0
+    tubes = SizingModel(vehicle, replace(design, panel_groups=()), cases)
+    return design, model, tubes, setup
+
+
+def _serve() -> None:
+    """The --base subprocess: builds the models with the ``src`` it was started with, then
+    per line ``N`` on stdin times N evaluations of each and answers one JSON line."""
+    import json
+    import sys
+
+    _, model, tubes, _ = _layups_models()
+    model.evaluate(model.x0)
+    tubes.evaluate(tubes.x0)
+    print(json.dumps({"ready": True}), flush=True)
+    for line in sys.stdin:
+        n = int(line)
+        print(json.dumps({"layups": _times(lambda: model.evaluate(model.x0), n),
+                          "tubes": _times(lambda: tubes.evaluate(tubes.x0), n)}), flush=True)
 
 
 def _timed_batch(model, X):
@@ -108,37 +159,55 @@ def main(args) -> dict:
 
 
 def layups(args) -> dict:
-    from dataclasses import replace
+    import json
+    import subprocess
+    import sys
 
     from chassisfe.analyses.design import optimise
-    from chassisfe.analyses.loads import quasi_static
-    from chassisfe.analyses.design.sizing import SizingModel
-    from chassisfe.io.design_file import load_design
-    from chassisfe.io.vehicle_folder import load_vehicle
 
-    vehicle = load_vehicle(EXAMPLE).with_variant("semimonocoque")
-    design = load_design(EXAMPLE / "design_semimonocoque.yaml", vehicle.frame,
-                         [p.name for p in vehicle.panels])
-    cases = [c.load_case for c in quasi_static.run(vehicle).cases]
     out = {"cpus": os.cpu_count(), "load_average": os.getloadavg()[0]}
-    t0 = time.perf_counter()
-    model = SizingModel(vehicle, design, cases)
-    out["layups_setup_s"] = time.perf_counter() - t0
-    tubes = SizingModel(vehicle, replace(design, panel_groups=()), cases)
+    base = None
+    if args.base is not None:
+        env = dict(os.environ, PYTHONPATH=str(Path(args.base).resolve() / "src"))
+        base = subprocess.Popen([sys.executable, __file__, "--serve"], env=env, text=True,
+                                stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+    design, model, tubes, out["layups_setup_s"] = _layups_models()
     out["variables"], out["parameters"] = len(model.x0), len(model.unit_mass)
     out["dofs"] = int(len(model.act))
     model.evaluate(model.x0)
     tubes.evaluate(tubes.x0)
-    for _ in range(2):                              # interleaved: the same load for both
-        out["layups_evaluate_s"] = _median(lambda: model.evaluate(model.x0), 5)
-        out["tubes_evaluate_s"] = _median(lambda: tubes.evaluate(tubes.x0), 5)
+    if base is not None:
+        assert base.stdin is not None and base.stdout is not None
+        json.loads(base.stdout.readline())                 # built and warmed up
+    times: dict = {"layups": [], "tubes": [], "base_layups": [], "base_tubes": []}
+    for _ in range(args.rounds):                   # interleaved: the same load for all
+        times["layups"] += _times(lambda: model.evaluate(model.x0), 5)
+        times["tubes"] += _times(lambda: tubes.evaluate(tubes.x0), 5)
+        if base is not None:
+            base.stdin.write("5\n")
+            base.stdin.flush()
+            answer = json.loads(base.stdout.readline())
+            times["base_layups"] += answer["layups"]
+            times["base_tubes"] += answer["tubes"]
+    if base is not None:
+        base.stdin.close()
+        base.wait()
+        out["base_tree"] = str(args.base)
+    for key, t in times.items():
+        if t:
+            out[f"{key}_evaluate_s"] = float(np.median([w for w, _ in t]))
+            out[f"{key}_evaluate_cpu_s"] = float(np.median([c for _, c in t]))
     out["layups_over_tubes"] = out["layups_evaluate_s"] / out["tubes_evaluate_s"]
-    initial = model.evaluate(model.x0, False, model.panel_c0)
-    problem = optimise.ChassisProblem(model, optimise.target_values(design, initial, None))
-    result = optimise.minimise(problem)
-    out["layups_continuous_s"] = result.seconds
-    out["layups_continuous_iterations"] = result.iterations
-    out["layups_continuous_evaluations"] = result.evaluations
+    if base is not None:
+        out["speedup_cpu"] = out["base_layups_evaluate_cpu_s"] / out["layups_evaluate_cpu_s"]
+    out["load_average_timing_end"] = os.getloadavg()[0]
+    if not args.no_continuous:
+        initial = model.evaluate(model.x0, False, model.panel_c0)
+        problem = optimise.ChassisProblem(model, optimise.target_values(design, initial, None))
+        result = optimise.minimise(problem)
+        out["layups_continuous_s"] = result.seconds
+        out["layups_continuous_iterations"] = result.iterations
+        out["layups_continuous_evaluations"] = result.evaluations
     out["load_average_end"] = os.getloadavg()[0]
     for k, v in out.items():
         print(f"{k:30s} {v:.4g}" if isinstance(v, float) else f"{k:30s} {v}")
@@ -151,7 +220,17 @@ def cli(argv: list[str] | None = None) -> None:
                     help="designs in the NSGA-II generation (default 40, the CLI's --pop-size)")
     ap.add_argument("--layups", action="store_true",
                     help="the Semi-monocoque with its layups against its tubes only")
+    ap.add_argument("--base", metavar="TREE", type=Path, default=None,
+                    help="with --layups: time TREE's evaluation too, alternately (its src)")
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="with --layups: alternating rounds of 5 evaluations (default 3)")
+    ap.add_argument("--no-continuous", action="store_true",
+                    help="with --layups: skip the SLSQP run")
+    ap.add_argument("--serve", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.serve:
+        _serve()
+        return
     path = json_path(args, "optimise_speed", "layups" if args.layups else "")
     run = Run("optimise_speed")
     run.write(path, (layups if args.layups else main)(args))
