@@ -132,10 +132,16 @@ def loads(r):
 
 def optimise(r):
     if "layups_evaluate_s" in r:
-        return (f"evaluation with every sensitivity **{r['layups_evaluate_s']:.3f} s** "
+        cpu = (f", CPU {r['layups_evaluate_cpu_s']:.3f} s" if "layups_evaluate_cpu_s" in r
+               else "")
+        base = (f"; the base tree in the same run {r['base_layups_evaluate_s']:.3f} s, CPU "
+                f"{r['base_layups_evaluate_cpu_s']:.3f} s" if "base_layups_evaluate_s" in r
+                else "")
+        slsqp = (f"; continuous SLSQP {r['layups_continuous_s']:.0f} s"
+                 if "layups_continuous_s" in r else "")
+        return (f"evaluation with every sensitivity **{r['layups_evaluate_s']:.3f} s**{cpu} "
                 f"({r['dofs']} DOF; tubes only {r['tubes_evaluate_s']:.3f} s, "
-                f"x{r['layups_over_tubes']:.1f}); continuous SLSQP "
-                f"{r['layups_continuous_s']:.0f} s")
+                f"x{r['layups_over_tubes']:.1f}){base}{slsqp}")
     return (f"evaluation {r['evaluate_s']:.3f} s ({r['dofs']} DOF), continuous "
             f"{r['continuous_s']:.1f} s; generation of {r.get('pop', 40)}: 1 worker "
             f"{r['generation_1w_s']:.2f} s, 2 workers {r['generation_2w_s']:.2f} s: "
