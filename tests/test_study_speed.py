@@ -75,8 +75,10 @@ def test_figures_option_and_the_time_by_phase_and_variant(tmp_path):
     assert wall["report"] > 0 and wall["total"] >= sum(v for k, v in wall.items()
                                                        if k != "total") * 0.999
     for phase in ("twist", "free_free_modes"):      # the variants add up to the phase
-        assert sum(v["wall_s"][phase] for v in summary["variants_s"].values()) == \
-            pytest.approx(wall[phase], rel=0.01, abs=1e-3)   # nested clocks: microseconds
+        # on CPU time: the nested clocks start microseconds apart, but on a loaded machine
+        # the process can be switched out between them (20 ms measured at load 9)
+        assert sum(v["cpu_s"][phase] for v in summary["variants_s"].values()) == \
+            pytest.approx(summary["cpu_s"][phase], rel=0.01, abs=2e-3)
     run_cli(["study", BOX, "--modes", "6", "--figures", "png", "--out", str(tmp_path / "p")])
     assert sorted(p.name for p in (tmp_path / "p").rglob("*.png")) == [
         "twist_distribution_50N.png", "twist_distribution_600N.png"]
