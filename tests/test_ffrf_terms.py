@@ -101,9 +101,33 @@ def test_renewal_price_doubles_where_renewing_does_not_pay():
     rule = NewtonMatrixRenewal(s, 10)
     renewed = s.run(rule, [2] * 2000)     # a fresh matrix converges no faster
     gaps = np.diff(renewed)
-    assert rule.price == 10 * 2 ** MAX_DOUBLINGS
+    assert rule.price == 10 * 2 ** MAX_DOUBLINGS and rule.floor == 1
     # rent from the step after the renewing one: price + 1 steps, + 1 for the renewing step
     assert list(gaps[:4]) == [22, 42, 82, 162] and set(gaps[4:]) == {162}
+
+
+def test_renewal_rent_counts_from_the_fresh_matrix_floor():
+    """A fresh matrix takes two iterations a step and an aged one creeps up (spinning wheels,
+    the connector-tyre turn): the rent counts beyond two, renewals pay (the iterations fall
+    back to two) and the price stays; the old rule (rent beyond one) doubled its price to the
+    cap and let the matrix age."""
+    s = _FakeSolver()
+    rule = NewtonMatrixRenewal(s, 25)
+    renewed, since = [], 0
+    for k in range(600):
+        rule()
+        if s.conv.jacobianUpdateRequested:
+            s.it.newtonJacobiCount += 1
+            s.conv.jacobianUpdateRequested = False
+            renewed.append(k)
+            since = 0
+        s.it.newtonStepsCount += 2 + since // 3          # +1 every 3 steps on the matrix
+        since += 1
+    gaps = set(np.diff(renewed).tolist())
+    assert rule.price == 25 and rule.floor == 2 and len(renewed) > 30
+    # beyond the floor of 2 the rent sum_k (k // 3) over the steps on a matrix passes 25
+    # after 14 steps: the 15th renews
+    assert gaps == {14}, gaps
 
 
 def test_renewal_starts_afresh_when_a_phase_restarts_the_counts():

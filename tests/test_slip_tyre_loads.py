@@ -113,3 +113,29 @@ def test_loads_evaluate_all_wheels_once_per_state():
     mbs.q = mbs.q - 1.0                      # back (a Jacobian's next load): still known
     np.testing.assert_array_equal(tyres.forces(mbs, 1)[0], f[1][0])
     assert tyres.evaluations == 2
+
+
+def test_one_wheel_on_floats_equals_the_arrays():
+    """The loads' evaluation (``wheel_contact``: one wheel's floats, ``magic_formula_wheel``)
+    against ``contact_forces`` (numpy, the histories' evaluation) over random states: in and
+    out of contact, driving, braking, sliding, cambered and yawed."""
+    from chassisfe.manoeuvres.tyres.force import wheel_contact
+
+    rng = np.random.default_rng(7)
+    lifted = 0
+    for i in range(300):
+        w = replace(wheel(), radius=0.25 + 0.05 * rng.random(), ground_z=0.02 * rng.random(),
+                    stiffness=1e5 + 1e5 * rng.random(), damping=800.0 * rng.random())
+        c = np.array([0.0, 0.0, w.ground_z - w.radius + 0.02 * rng.standard_normal()])
+        v = np.array([12.0 * rng.random(), rng.standard_normal(), 0.3 * rng.standard_normal()])
+        R = upright(rng.uniform(-1, 1), 0.1 * rng.standard_normal())
+        om = np.array([0.0, -v[0] / w.radius * (1 + 0.3 * rng.standard_normal()), 0.0]) + \
+            rng.standard_normal(3)
+        ref = contact_forces(T, w, c, v, R, om, v_low=1.0)
+        F, M = wheel_contact(T, w.radius, w.ground_z, w.stiffness, w.damping, c.tolist(),
+                             v.tolist(), R.ravel().tolist(), om.tolist(), 1.0)
+        scale = max(1.0, float(np.abs(ref.force).max()))
+        np.testing.assert_allclose(F, ref.force[0], rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(M, ref.moment[0], rtol=0, atol=1e-12 * scale)
+        lifted += ref.fz[0] == 0
+    assert 30 < lifted < 270                  # both branches, in and out of contact

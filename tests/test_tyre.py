@@ -219,3 +219,22 @@ def test_symmetric_tyre_mirrors_left_and_right():
     plain = magic_formula(PACEJKA_205_60R15, 3000.0, 0.05, 4 * DEG)
     sym = magic_formula(PACEJKA_205_60R15.symmetric(), 3000.0, 0.05, 4 * DEG)
     assert sym.fy == pytest.approx(plain.fy, rel=0.05)        # the shape is kept
+
+
+def test_one_wheel_on_floats_equals_the_arrays():
+    """magic_formula_wheel (the multibody loads' evaluation, ``ScalarMath``) is the same
+    formula as magic_formula on arrays: round-off apart over loads, slips and cambers,
+    zero load and zero slips included."""
+    from chassisfe.model.tyre import magic_formula_wheel
+
+    rng = np.random.default_rng(11)
+    n = 4000
+    fz, k = rng.uniform(0, 3000, n), rng.uniform(-0.8, 0.8, n)
+    a, g = rng.uniform(-0.5, 0.5, n), rng.uniform(-0.1, 0.1, n)
+    fz[:50], k[50:100], a[100:150], g[150:200] = 0.0, 0.0, 0.0, 0.0
+    for tyre in (PACEJKA_205_60R15, PACEJKA_205_60R15.scaled(LMUY=1.4, LKY=1.8).symmetric()):
+        ref = magic_formula(tyre, fz, k, a, g)
+        one = np.array([magic_formula_wheel(tyre, *x) for x in zip(fz, k, a, g)])
+        for j, name in enumerate(("fx", "fy", "mz")):
+            r = getattr(ref, name)
+            np.testing.assert_allclose(one[:, j], r, rtol=0, atol=1e-13 * np.abs(r).max())

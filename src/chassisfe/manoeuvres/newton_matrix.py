@@ -11,13 +11,23 @@ relative tolerance of 1e-5; with one renewed at 3.5 s the first update met it (1
 
 The rule here is rent-or-buy: a new matrix costs about ``cost`` iterations (the chassis's
 FFRF block is differenced over its ~130 coordinates, then factorised); every iteration a step
-takes beyond one is the rent of the aged matrix. Once the rent since the last matrix exceeds
-the price, the next step renews it: a schedule within about twice the clairvoyant one, and a
-matrix that converges in one iteration a step is never renewed. Where a fresh matrix does
-not converge faster (across a bump even one renewed every step needed 1.9 iterations a step)
-renewing cannot pay: when the ``WINDOW`` steps after a renewal still need more than one
-iteration each, the price doubles (up to ``MAX_DOUBLINGS`` times); a renewal that pays
-resets it."""
+takes beyond what a fresh matrix takes (the *floor*: one, then the fewest iterations of the
+``WINDOW`` steps after the last renewal that paid) is the rent of the aged matrix. Once the rent
+since the last matrix exceeds the price, the next step renews it: a schedule within about twice
+the clairvoyant one, and a matrix that converges as fast as a fresh one is never renewed. Where
+a fresh matrix does not converge faster than the aged one did (across a bump even one renewed
+every step needed 1.9 iterations a step) renewing cannot pay: when the ``WINDOW`` steps after a
+renewal need as many iterations as the step before it (and more than one), the price doubles
+(up to ``MAX_DOUBLINGS`` times); a renewal that pays resets it. Only a renewal of this rule
+sets the floor: a phase's first matrix (exudyn's) meets the phase's switch-on transient.
+
+The floor is measured, not taken as one: on spinning wheels (the slip tyre's stiff loads and
+their differenced Jacobian) and in the connector-tyre turn a fresh matrix takes two iterations
+a step and an aged one creeps up to five or more (the car yaws, the tyres' Jacobian turns with
+it; on the slip tyre the slip stiffness over the speed changes along the ramp). Counting the
+rent beyond one there made every renewal look unpaid, the price doubled to its cap and the
+matrix aged until exudyn's own triggers (``maxModifiedNewtonIterations``) fired: 4.2 iterations
+a step over the connector turn and 4.3 over the skidpad's ramp."""
 
 from __future__ import annotations
 
@@ -45,6 +55,8 @@ class NewtonMatrixRenewal:
         self._ours = False               # the current matrix is one this rule asked for
         self._after: list[int] = []      # iterations of the first steps on the matrix
         self._rent = 0
+        self.floor = 1                   # iterations a step takes on a fresh matrix
+        self._before = 0                 # iterations of the step before the last request
 
     def __call__(self) -> None:
         it = self.solver.it
@@ -57,14 +69,18 @@ class NewtonMatrixRenewal:
             self._jacobians, self._after, self._rent = jacobians, [], 0
             self._ours, self._requested = self._requested, False
             return
-        self._rent += last_step - 1
+        self._rent += max(last_step - self.floor, 0)
         if len(self._after) < WINDOW:
             self._after.append(last_step)
             if len(self._after) == WINDOW and self._ours:
-                paid = min(self._after) <= 1
+                fresh = min(self._after)
+                paid = fresh <= 1 or fresh < self._before
                 self.price = self.cost if paid else min(
                     2 * self.price, self.cost * 2 ** MAX_DOUBLINGS)
+                if paid:
+                    self.floor = fresh
         if self._rent > self.price and not self._requested:
             self.solver.conv.jacobianUpdateRequested = True
             self._requested = True
+            self._before = last_step
             self.renewals += 1

@@ -39,7 +39,9 @@ standstill the slips become slip velocities over v_low, so the tyre acts as a st
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from types import MappingProxyType
 from typing import Mapping
 
@@ -100,11 +102,19 @@ class MagicFormulaTyre:
         object.__setattr__(self, "coefficients", MappingProxyType(dict(self.coefficients)))
         object.__setattr__(self, "scaling", MappingProxyType(dict(self.scaling)))
 
+    @cached_property
+    def _values(self) -> dict[str, float]:
+        """Every coefficient and scaling factor with its value or default (the formula looks
+        ~90 of them up per evaluation)."""
+        return {**{k: float(self.coefficients.get(k, DEFAULTS.get(k, 0.0)))
+                   for k in COEFFICIENTS},
+                **{k: float(self.scaling.get(k, 1.0)) for k in SCALING}}
+
     def c(self, key: str) -> float:
-        return float(self.coefficients.get(key, DEFAULTS.get(key, 0.0)))
+        return self._values[key]
 
     def lam(self, key: str) -> float:
-        return float(self.scaling.get(key, 1.0))
+        return self._values[key]
 
     def scaled(self, **factors: float) -> "MagicFormulaTyre":
         """The same tyre with scaling factors changed, e.g. ``scaled(LMUY=1.4, LKY=1.8)``."""
@@ -187,106 +197,144 @@ class TyreForces:
     cornering_stiffness: np.ndarray
 
 
-def magic_curve(x, B, C, D, E):
+class ScalarMath:
+    """The numpy functions the formula uses, on Python floats (``math``): one wheel's
+    evaluation without numpy's per-call overhead, which dominates arrays of four
+    (:func:`magic_formula_wheel`)."""
+
+    pi = math.pi
+    sin, cos, tan, arctan = staticmethod(math.sin), staticmethod(math.cos), \
+        staticmethod(math.tan), staticmethod(math.atan)
+    exp, sqrt, abs = staticmethod(math.exp), staticmethod(math.sqrt), staticmethod(abs)
+
+    @staticmethod
+    def sign(x: float) -> float:
+        return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0 * x)
+
+    @staticmethod
+    def minimum(a: float, b: float) -> float:
+        return a if a < b or a != a else b
+
+    @staticmethod
+    def where(cond: bool, a: float, b: float) -> float:
+        return a if cond else b
+
+
+def magic_formula_wheel(tyre: "MagicFormulaTyre", fz: float, kappa: float, alpha: float,
+                        gamma: float = 0.0) -> tuple[float, float, float]:
+    """:func:`magic_formula`'s F_x, F_y, M_z (SAE) for one wheel's floats, the same equations
+    on :class:`ScalarMath` (tests/test_tyre.py checks both agree to round-off)."""
+    iso = _iso_terms(tyre, max(float(fz), 0.0), float(kappa), -float(alpha), float(gamma),
+                     ScalarMath)
+    return iso["fx"], -iso["fy"], -iso["mz"]
+
+
+def magic_curve(x, B, C, D, E, xp=np):
     """The Magic Formula y = D sin(C arctan(Bx - E(Bx - arctan Bx))) (Pacejka Eq. 4.49):
     peak D, slope BCD at the origin, odd in x, tending to D sin(C pi/2) for E < 1."""
     bx = B * x
-    return D * np.sin(C * np.arctan(bx - E * (bx - np.arctan(bx))))
+    return D * xp.sin(C * xp.arctan(bx - E * (bx - xp.arctan(bx))))
 
 
-def _cos_weight(B, C, E, x):
+def _cos_weight(B, C, E, x, xp=np):
     bx = B * x
-    return np.cos(C * np.arctan(bx - E * (bx - np.arctan(bx))))
+    return xp.cos(C * xp.arctan(bx - E * (bx - xp.arctan(bx))))
 
 
-def _nonzero(v):
-    return v + _EPS * np.where(v < 0, -1.0, 1.0)
+def _nonzero(v, xp=np):
+    return v + _EPS * xp.where(v < 0, -1.0, 1.0)
 
 
 def _iso(t: MagicFormulaTyre, fz, kappa, alpha, gamma) -> dict:
     """Magic Formula in the ISO convention of the coefficients (Pacejka Sec. 4.3.2)."""
-    c, L = t.c, t.lam
     fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
     fz, kappa, alpha, g = np.broadcast_arrays(fz, np.asarray(kappa, float),
                                               np.asarray(alpha, float), np.asarray(gamma, float))
+    return _iso_terms(t, fz, kappa, alpha, g, np)
+
+
+def _iso_terms(t: MagicFormulaTyre, fz, kappa, alpha, g, xp) -> dict:
+    """The equations of :func:`_iso` on arrays (``xp`` numpy) or on one wheel's floats (``xp``
+    :class:`ScalarMath`, fz >= 0 given): one text of the formula for both."""
+    c, L = t.c, t.lam
     fz0 = t.fz0 * L("LFZO")
     dfz = (fz - fz0) / fz0
-    a = np.tan(alpha)                                       # alpha* (4.E3), V_cx > 0
+    a = xp.tan(alpha)                                       # alpha* (4.E3), V_cx > 0
     # pure longitudinal slip (4.E9-4.E18)
     shx = (c("PHX1") + c("PHX2") * dfz) * L("LHX")
     kx = kappa + shx
     cx = c("PCX1") * L("LCX")
     mux = (c("PDX1") + c("PDX2") * dfz) * (1 - c("PDX3") * g**2) * L("LMUX")
     dx = mux * fz
-    ex = np.minimum((c("PEX1") + c("PEX2") * dfz + c("PEX3") * dfz**2)
-                    * (1 - c("PEX4") * np.sign(kx)) * L("LEX"), 1.0)
-    kxk = fz * (c("PKX1") + c("PKX2") * dfz) * np.exp(c("PKX3") * dfz) * L("LKX")
-    bx = kxk / _nonzero(cx * dx)
+    ex = xp.minimum((c("PEX1") + c("PEX2") * dfz + c("PEX3") * dfz**2)
+                    * (1 - c("PEX4") * xp.sign(kx)) * L("LEX"), 1.0)
+    kxk = fz * (c("PKX1") + c("PKX2") * dfz) * xp.exp(c("PKX3") * dfz) * L("LKX")
+    bx = kxk / _nonzero(cx * dx, xp)
     svx = fz * (c("PVX1") + c("PVX2") * dfz) * L("LVX") * L("LMUX")
-    fx0 = magic_curve(kx, bx, cx, dx, ex) + svx
+    fx0 = magic_curve(kx, bx, cx, dx, ex, xp) + svx
     # pure side slip (4.E19-4.E30, camber through K_y,gamma0 as in MF 6.1)
-    kya = (c("PKY1") * fz0 * (1 - c("PKY3") * np.abs(g))
-           * np.sin(c("PKY4") * np.arctan(fz / ((c("PKY2") + c("PKY5") * g**2) * fz0)))
+    kya = (c("PKY1") * fz0 * (1 - c("PKY3") * xp.abs(g))
+           * xp.sin(c("PKY4") * xp.arctan(fz / ((c("PKY2") + c("PKY5") * g**2) * fz0)))
            * L("LKY"))
     kyg0 = fz * (c("PKY6") + c("PKY7") * dfz) * L("LKYC")
     svyg = fz * (c("PVY3") + c("PVY4") * dfz) * g * L("LKYC") * L("LMUY")
-    shy = (c("PHY1") + c("PHY2") * dfz) * L("LHY") + (kyg0 * g - svyg) / _nonzero(kya)
+    shy = (c("PHY1") + c("PHY2") * dfz) * L("LHY") + (kyg0 * g - svyg) / _nonzero(kya, xp)
     ay = a + shy
     cy = c("PCY1") * L("LCY")
     muy = (c("PDY1") + c("PDY2") * dfz) * (1 - c("PDY3") * g**2) * L("LMUY")
     dy = muy * fz
-    ey = np.minimum((c("PEY1") + c("PEY2") * dfz)
-                    * (1 + c("PEY5") * g**2 - (c("PEY3") + c("PEY4") * g) * np.sign(ay))
+    ey = xp.minimum((c("PEY1") + c("PEY2") * dfz)
+                    * (1 + c("PEY5") * g**2 - (c("PEY3") + c("PEY4") * g) * xp.sign(ay))
                     * L("LEY"), 1.0)
-    by = kya / _nonzero(cy * dy)
+    by = kya / _nonzero(cy * dy, xp)
     svy = fz * (c("PVY1") + c("PVY2") * dfz) * L("LVY") * L("LMUY") + svyg
-    fy0 = magic_curve(ay, by, cy, dy, ey) + svy
+    fy0 = magic_curve(ay, by, cy, dy, ey, xp) + svy
     # combined slip (4.E50-4.E67)
-    bxa = (c("RBX1") + c("RBX3") * g**2) * np.cos(np.arctan(c("RBX2") * kappa)) * L("LXAL")
-    cxa, exa, shxa = c("RCX1"), np.minimum(c("REX1") + c("REX2") * dfz, 1.0), c("RHX1")
-    gxa = _cos_weight(bxa, cxa, exa, a + shxa) / _cos_weight(bxa, cxa, exa, shxa)
+    bxa = (c("RBX1") + c("RBX3") * g**2) * xp.cos(xp.arctan(c("RBX2") * kappa)) * L("LXAL")
+    cxa, exa, shxa = c("RCX1"), xp.minimum(c("REX1") + c("REX2") * dfz, 1.0), c("RHX1")
+    gxa = _cos_weight(bxa, cxa, exa, a + shxa, xp) / _cos_weight(bxa, cxa, exa, shxa, xp)
     fx = gxa * fx0
-    byk = ((c("RBY1") + c("RBY4") * g**2) * np.cos(np.arctan(c("RBY2") * (a - c("RBY3"))))
+    byk = ((c("RBY1") + c("RBY4") * g**2) * xp.cos(xp.arctan(c("RBY2") * (a - c("RBY3"))))
            * L("LYKA"))
-    cyk, eyk = c("RCY1"), np.minimum(c("REY1") + c("REY2") * dfz, 1.0)
+    cyk, eyk = c("RCY1"), xp.minimum(c("REY1") + c("REY2") * dfz, 1.0)
     shyk = c("RHY1") + c("RHY2") * dfz
-    gyk = _cos_weight(byk, cyk, eyk, kappa + shyk) / _cos_weight(byk, cyk, eyk, shyk)
+    gyk = _cos_weight(byk, cyk, eyk, kappa + shyk, xp) / _cos_weight(byk, cyk, eyk, shyk, xp)
     dvyk = (muy * fz * (c("RVY1") + c("RVY2") * dfz + c("RVY3") * g)
-            * np.cos(np.arctan(c("RVY4") * a)))
-    svyk = dvyk * np.sin(c("RVY5") * np.arctan(c("RVY6") * kappa)) * L("LVYKA")
+            * xp.cos(xp.arctan(c("RVY4") * a)))
+    svyk = dvyk * xp.sin(c("RVY5") * xp.arctan(c("RVY6") * kappa)) * L("LVYKA")
     fy = gyk * fy0 + svyk
     mz = _aligning_moment(t, fz, fz0, dfz, kappa, alpha, a, g, kxk, kya, shy, svy, by, cy,
-                          fx, fy - svyk, fy)
+                          fx, fy - svyk, fy, xp)
     return dict(fx=fx, fy=fy, mz=mz, fx0=fx0, fy0=fy0, mux=mux, muy=muy, kx=kxk, ky=kya)
 
 
 def _aligning_moment(t, fz, fz0, dfz, kappa, alpha, a, g, kxk, kya, shy, svy, by, cy,
-                     fx, fy_prime, fy):
+                     fx, fy_prime, fy, xp=np):
     """Mz = -t F'y + Mzr + s Fx (4.E31-4.E49, 4.E71-4.E78): pneumatic trail t, residual
     torque Mzr, both at the slips equivalent to combined slip; F'y = Fy - S_Vy,kappa."""
     c, L = t.c, t.lam
-    cos_a = np.cos(alpha)                                   # cos'(alpha) in steady state
-    kya_p = _nonzero(kya)
+    cos_a = xp.cos(alpha)                                   # cos'(alpha) in steady state
+    kya_p = _nonzero(kya, xp)
     sht = c("QHZ1") + c("QHZ2") * dfz + (c("QHZ3") + c("QHZ4") * dfz) * g
     at = a + sht
     ar = a + shy + svy / kya_p
     ratio2 = (kxk / kya_p) ** 2 * kappa**2
-    at_eq = np.sqrt(at**2 + ratio2) * np.sign(at)
-    ar_eq = np.sqrt(ar**2 + ratio2) * np.sign(ar)
+    at_eq = xp.sqrt(at**2 + ratio2) * xp.sign(at)
+    ar_eq = xp.sqrt(ar**2 + ratio2) * xp.sign(ar)
     bt = ((c("QBZ1") + c("QBZ2") * dfz + c("QBZ3") * dfz**2)
-          * (1 + c("QBZ5") * np.abs(g) + c("QBZ6") * g**2) * L("LKY") / L("LMUY"))
+          * (1 + c("QBZ5") * xp.abs(g) + c("QBZ6") * g**2) * L("LKY") / L("LMUY"))
     ct = c("QCZ1")
     dt = (fz * (t.r0 / fz0) * (c("QDZ1") + c("QDZ2") * dfz)
-          * (1 + c("QDZ3") * np.abs(g) + c("QDZ4") * g**2) * L("LTR"))
-    et = np.minimum((c("QEZ1") + c("QEZ2") * dfz + c("QEZ3") * dfz**2)
-                    * (1 + (c("QEZ4") + c("QEZ5") * g) * (2 / np.pi) * np.arctan(bt * ct * at)),
+          * (1 + c("QDZ3") * xp.abs(g) + c("QDZ4") * g**2) * L("LTR"))
+    et = xp.minimum((c("QEZ1") + c("QEZ2") * dfz + c("QEZ3") * dfz**2)
+                    * (1 + (c("QEZ4") + c("QEZ5") * g) * (2 / xp.pi) * xp.arctan(bt * ct * at)),
                     1.0)
-    trail = dt * _cos_weight(bt, ct, et, at_eq) * cos_a
+    trail = dt * _cos_weight(bt, ct, et, at_eq, xp) * cos_a
     br = c("QBZ9") * L("LKY") / L("LMUY") + c("QBZ10") * by * cy
     dr = (fz * t.r0 * ((c("QDZ6") + c("QDZ7") * dfz) * L("LRES")
                        + (c("QDZ8") + c("QDZ9") * dfz) * g
-                       + (c("QDZ10") + c("QDZ11") * dfz) * g * np.abs(g)) * L("LMUY") * cos_a)
-    mzr = dr * np.cos(np.arctan(br * ar_eq))
+                       + (c("QDZ10") + c("QDZ11") * dfz) * g * xp.abs(g)) * L("LMUY") * cos_a)
+    mzr = dr * xp.cos(xp.arctan(br * ar_eq))
     s = t.r0 * (c("SSZ1") + c("SSZ2") * fy / fz0 + (c("SSZ3") + c("SSZ4") * dfz) * g) * L("LS")
     return -trail * fy_prime + mzr + s * fx
 

@@ -27,13 +27,14 @@ K_i = K_p / tau_i (m the car's mass, r the tyre radius).
 
 from __future__ import annotations
 
+import math
 from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
 
-from ...model.tyre import (MagicFormulaTyre, contact_axes, magic_formula, rolling_speed,
-                           slip_quantities)
+from ...model.tyre import (MagicFormulaTyre, contact_axes, magic_formula, magic_formula_wheel,
+                           rolling_speed, slip_quantities)
 from ...mbd.vehicle import VehicleMBD
 from .wheels import Wheel
 
@@ -134,6 +135,43 @@ def contact_forces(tyre: MagicFormulaTyre, wheel: Wheel | WheelSet, c, v, R, om,
     return ContactState(F, M, fz, fx, fy, s.kappa, s.alpha, p, x)
 
 
+def wheel_contact(tyre: MagicFormulaTyre, radius: float, ground_z: float, stiffness: float,
+                  damping: float, c, v, R, om, v_low: float = 1.0):
+    """:func:`contact_forces` of one wheel in one state, on Python floats (``c``, ``v``,
+    ``om`` 3 floats, ``R`` the 9 of the rotation matrix row by row): the same geometry, slips
+    and :func:`~chassisfe.model.tyre.magic_formula_wheel`, without numpy's per-call overhead
+    (a tenth of the time on four wheels; tests/test_slip_tyre_loads.py checks both agree to
+    round-off). Returns the force and the moment on the wheel centre (global, 3 floats)."""
+    ax, ay, az = R[2], R[5], R[8]                          # spin axis: local z
+    na = math.sqrt(ax * ax + ay * ay + az * az)
+    ux, uy, uz = ax / na, ay / na, az / na
+    # heading x = a x DOWN (DOWN = +z), y = DOWN x x, inclination arcsin(a . DOWN)
+    hx, hy = uy, -ux
+    nh = math.sqrt(hx * hx + hy * hy)
+    hx, hy = hx / nh, hy / nh
+    yx, yy = -hy, hx
+    gamma = math.asin(min(1.0, max(-1.0, uz)))
+    # lowest point of the disc: DOWN minus its part along the (unnormalised) axis, as
+    # contact_forces
+    dx, dy, dz = -az * ax, -az * ay, 1.0 - az * az
+    nd = math.sqrt(dx * dx + dy * dy + dz * dz)
+    rx, ry, rz = radius * dx / nd, radius * dy / nd, radius * dz / nd
+    pen = c[2] + rz - ground_z
+    rate = v[2] + (om[0] * ry - om[1] * rx)
+    fz = max(stiffness * pen + damping * rate, 0.0) if pen > 0 else 0.0
+    if fz > 0:
+        omega = -(om[0] * ux + om[1] * uy + om[2] * uz)
+        vx, vy = v[0] * hx + v[1] * hy, v[0] * yx + v[1] * yy
+        speed = math.sqrt(vx * vx + v_low * v_low)
+        fx, fy, mz = magic_formula_wheel(tyre, fz, (radius * omega - vx) / speed,
+                                         math.atan2(vy, speed), gamma)
+    else:
+        fx = fy = mz = 0.0
+    Fx, Fy, Fz = fx * hx + fy * yx, fx * hy + fy * yy, -fz
+    return ((Fx, Fy, Fz),
+            (ry * Fz - rz * Fy, rz * Fx - rx * Fz, rx * Fy - ry * Fx + mz))
+
+
 class SlipTyres:
     """The slip tyres of all wheels as loads (module docstring): evaluated together once per
     system state, each wheel's force and torque load reading its row; zero until
@@ -144,6 +182,8 @@ class SlipTyres:
         self.corners = tuple(wheels)
         self.nodes = [w.node for w in wheels.values()]
         self.params = WheelSet.of(wheels.values())
+        self._wheel_params = [(float(w.radius), float(w.ground_z), float(w.stiffness),
+                               float(w.damping)) for w in wheels.values()]
         self.active = False
         self.evaluations = 0
         self._zero = np.zeros(3)
@@ -159,14 +199,27 @@ class SlipTyres:
         key = sd.GetODE2Coordinates().tobytes() + sd.GetODE2Coordinates_t().tobytes()
         value = self._recent.get(key)
         if value is None:
-            states = [_state(mbs, n) for n in self.nodes]
-            cs = contact_forces(self.tyre, self.params, *(np.array(a) for a in zip(*states)),
-                                v_low=self.v_low)
-            value = self._recent[key] = (cs.force, cs.moment)
+            value = self._recent[key] = self._evaluate(mbs)
             if len(self._recent) > RECENT:
                 self._recent.popitem(last=False)
             self.evaluations += 1
         return value[0][j], value[1][j]
+
+    def _evaluate(self, mbs) -> tuple[np.ndarray, np.ndarray]:
+        """Forces and moments (4, 3) of all wheels in the current state (:func:`wheel_contact`
+        per wheel)."""
+        import exudyn as exu
+
+        out, get = exu.OutputVariableType, mbs.GetNodeOutput
+        F, M = [], []
+        for node, (r, z, k, d) in zip(self.nodes, self._wheel_params):
+            f, m = wheel_contact(self.tyre, r, z, k, d,
+                                 *(np.ravel(get(node, var)).tolist() for var in (
+                                     out.Position, out.Velocity, out.RotationMatrix,
+                                     out.AngularVelocity)), v_low=self.v_low)
+            F.append(f)
+            M.append(m)
+        return np.array(F), np.array(M)
 
 
 def add_slip_tyres(vm: VehicleMBD, wheels: dict[str, Wheel], tyre: MagicFormulaTyre,
