@@ -101,16 +101,16 @@ def test_renewal_price_doubles_where_renewing_does_not_pay():
     rule = NewtonMatrixRenewal(s, 10)
     renewed = s.run(rule, [2] * 2000)     # a fresh matrix converges no faster
     gaps = np.diff(renewed)
-    assert rule.price == 10 * 2 ** MAX_DOUBLINGS and rule.floor == 1
+    assert rule.price == 10 * 2 ** MAX_DOUBLINGS
     # rent from the step after the renewing one: price + 1 steps, + 1 for the renewing step
     assert list(gaps[:4]) == [22, 42, 82, 162] and set(gaps[4:]) == {162}
 
 
-def test_renewal_rent_counts_from_the_fresh_matrix_floor():
+def test_renewal_pays_when_it_brings_the_iterations_down_to_two():
     """A fresh matrix takes two iterations a step and an aged one creeps up (spinning wheels,
-    the connector-tyre turn): the rent counts beyond two, renewals pay (the iterations fall
-    back to two) and the price stays; the old rule (rent beyond one) doubled its price to the
-    cap and let the matrix age."""
+    the connector-tyre turn): renewals bring the iterations down, so they pay and the price
+    stays; judged against one iteration (the rule before) they looked unpaid and the price
+    doubled to its cap: renewals ever rarer."""
     s = _FakeSolver()
     rule = NewtonMatrixRenewal(s, 25)
     renewed, since = [], 0
@@ -123,11 +123,10 @@ def test_renewal_rent_counts_from_the_fresh_matrix_floor():
             since = 0
         s.it.newtonStepsCount += 2 + since // 3          # +1 every 3 steps on the matrix
         since += 1
-    gaps = set(np.diff(renewed).tolist())
-    assert rule.price == 25 and rule.floor == 2 and len(renewed) > 30
-    # beyond the floor of 2 the rent sum_k (k // 3) over the steps on a matrix passes 25
-    # after 14 steps: the 15th renews
-    assert gaps == {14}, gaps
+    assert rule.price == 25 and len(renewed) > 40
+    # rent from the step after the renewing one (k = 1, 2, ...): sum (1 + k // 3) passes 25
+    # after 11 of them, + 1 for the renewing step
+    assert set(np.diff(renewed).tolist()) == {12}
 
 
 def test_renewal_starts_afresh_when_a_phase_restarts_the_counts():
@@ -144,3 +143,38 @@ def test_renewal_starts_afresh_when_a_phase_restarts_the_counts():
 def test_renewal_refuses_a_price_that_is_not_positive():
     with pytest.raises(ValueError, match="> 0 iterations"):
         NewtonMatrixRenewal(_FakeSolver(), 0)
+
+
+def test_inertia_terms_after_one_modal_coordinate_moved_equal_a_fresh_evaluation():
+    """FFRFInertia updates its quadratic-invariant product by one row when a single modal
+    coordinate differs from its last full state (exudyn's differenced Newton matrix): mass
+    matrix and forces equal those of a fresh evaluation at the perturbed state."""
+    from chassisfe.mbd.ffrf_terms import FFRFInertia
+
+    rng = np.random.default_rng(5)
+    n = 9
+    sym = rng.normal(size=(3 * n, 3 * n))
+    cms = SimpleNamespace(
+        nModes=n, totalMass=40.0, chiUtilde=rng.normal(size=(3, 3)),
+        inertiaLocal=np.diag([3.0, 5.0, 6.0]), mPhitTPsi=rng.normal(size=(3, n)),
+        mPhitTPsiTilde=rng.normal(size=(3, 3 * n)), mXRefTildePsi=rng.normal(size=(3, n)),
+        mXRefTildePsiTilde=rng.normal(size=(3, 3 * n)), mPsiTildePsi=rng.normal(size=(3 * n, n)),
+        mPsiTildePsiTilde=sym + sym.T, stiffnessMatrixReduced=np.diag(rng.uniform(1, 2, n)),
+        massMatrixReduced=np.eye(n))
+    q, q_t = rng.normal(size=7 + n), rng.normal(size=7 + n)
+    q[3:7] = 0.1 * rng.normal(size=4)
+    running = FFRFInertia(cms)
+    running.mass_matrix(None, 0.0, 0, q, q_t)            # the full state
+    for j in (7, 7 + n // 2, 6 + n):
+        dq = q.copy()
+        dq[j] += 1e-7 * (1 + abs(q[j]))
+        fresh = FFRFInertia(cms)
+        for f in ("mass_matrix", "force"):
+            a = np.array(getattr(running, f)(None, 0.0, 0, dq, q_t))
+            b = np.array(getattr(fresh, f)(None, 0.0, 0, dq, q_t))
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-13 * np.abs(b).max())
+        assert running._last[0] is not None and np.array_equal(running._last[0], q[7:])
+    moved = q.copy()
+    moved[7:9] += 0.01                                    # two coordinates: a new full state
+    running.force(None, 0.0, 0, moved, q_t)
+    assert np.array_equal(running._last[0], moved[7:])

@@ -11,23 +11,23 @@ relative tolerance of 1e-5; with one renewed at 3.5 s the first update met it (1
 
 The rule here is rent-or-buy: a new matrix costs about ``cost`` iterations (the chassis's
 FFRF block is differenced over its ~130 coordinates, then factorised); every iteration a step
-takes beyond what a fresh matrix takes (the *floor*: one, then the fewest iterations of the
-``WINDOW`` steps after the last renewal that paid) is the rent of the aged matrix. Once the rent
-since the last matrix exceeds the price, the next step renews it: a schedule within about twice
-the clairvoyant one, and a matrix that converges as fast as a fresh one is never renewed. Where
-a fresh matrix does not converge faster than the aged one did (across a bump even one renewed
-every step needed 1.9 iterations a step) renewing cannot pay: when the ``WINDOW`` steps after a
-renewal need as many iterations as the step before it (and more than one), the price doubles
-(up to ``MAX_DOUBLINGS`` times); a renewal that pays resets it. Only a renewal of this rule
-sets the floor: a phase's first matrix (exudyn's) meets the phase's switch-on transient.
+takes beyond one is the rent of the aged matrix. Once the rent since the last matrix exceeds
+the price, the next step renews it: a schedule within about twice the clairvoyant one, and a
+matrix that converges in one iteration a step is never renewed. Where a fresh matrix does
+not converge faster (across a bump even one renewed every step needed 1.9 iterations a step)
+renewing cannot pay: when the ``WINDOW`` steps after a renewal need more than one iteration
+each and no fewer than the step before the renewal, the price doubles (up to
+``MAX_DOUBLINGS`` times); a renewal that pays resets it.
 
-The floor is measured, not taken as one: on spinning wheels (the slip tyre's stiff loads and
-their differenced Jacobian) and in the connector-tyre turn a fresh matrix takes two iterations
-a step and an aged one creeps up to five or more (the car yaws, the tyres' Jacobian turns with
-it; on the slip tyre the slip stiffness over the speed changes along the ramp). Counting the
-rent beyond one there made every renewal look unpaid, the price doubled to its cap and the
-matrix aged until exudyn's own triggers (``maxModifiedNewtonIterations``) fired: 4.2 iterations
-a step over the connector turn and 4.3 over the skidpad's ramp."""
+A renewal pays if it brings the iterations down, not only down to one: on spinning wheels
+(the slip tyre's stiff loads and their differenced Jacobian) and in the connector-tyre turn a
+fresh matrix takes two iterations a step and an aged one creeps up to five or more (the car
+yaws and the tyres' Jacobian turns with it; on the slip tyre the slip stiffness over the
+speed changes along the ramp). Judged against one, every renewal there looked unpaid, the
+price doubled to its cap and the matrix aged until exudyn's own trigger
+(``maxModifiedNewtonIterations``) fired: 4.2 iterations a step over the connector turn, 4.3
+over the skidpad's ramp. (Counting the rent beyond the fresh matrix's two instead kept a
+matrix at two iterations a step in the slip turn's hold, where a fresh one takes one.)"""
 
 from __future__ import annotations
 
@@ -55,7 +55,6 @@ class NewtonMatrixRenewal:
         self._ours = False               # the current matrix is one this rule asked for
         self._after: list[int] = []      # iterations of the first steps on the matrix
         self._rent = 0
-        self.floor = 1                   # iterations a step takes on a fresh matrix
         self._before = 0                 # iterations of the step before the last request
 
     def __call__(self) -> None:
@@ -69,7 +68,7 @@ class NewtonMatrixRenewal:
             self._jacobians, self._after, self._rent = jacobians, [], 0
             self._ours, self._requested = self._requested, False
             return
-        self._rent += max(last_step - self.floor, 0)
+        self._rent += last_step - 1
         if len(self._after) < WINDOW:
             self._after.append(last_step)
             if len(self._after) == WINDOW and self._ours:
@@ -77,8 +76,6 @@ class NewtonMatrixRenewal:
                 paid = fresh <= 1 or fresh < self._before
                 self.price = self.cost if paid else min(
                     2 * self.price, self.cost * 2 ** MAX_DOUBLINGS)
-                if paid:
-                    self.floor = fresh
         if self._rent > self.price and not self._requested:
             self.solver.conv.jacobianUpdateRequested = True
             self._requested = True

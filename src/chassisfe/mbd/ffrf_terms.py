@@ -91,11 +91,18 @@ class FFRFInertia:
         q = np.asarray(q, dtype=float)
         A, G = self._rotation(q)
         zeta = q[7:]
-        last, T = self._last
-        if last is None or not np.array_equal(last, zeta):
+        base, T = self._last
+        changed = None if base is None else np.flatnonzero(zeta != base)
+        if changed is None or len(changed) > 1:
             # T[a, b, k] = sum_j zeta_j Z[3j + a, 3k + b]: every quadratic-invariant term
             T = (zeta @ self.z_rows).reshape(3, 3, self.n)
             self._last = (zeta.copy(), T)
+        elif len(changed) == 1:
+            # one modal coordinate perturbed from the last full state (exudyn differencing the
+            # Newton matrix column by column): T is linear in zeta, so one row of Z updates it
+            # (9 m flops for 9 m^2); the full state is kept as the base
+            j = int(changed[0])
+            T = T + (zeta[j] - base[j]) * self.z_rows[j].reshape(3, 3, self.n)
         c = self.m_chi_skew + (self.phi_psi_tilde @ zeta).reshape(3, 3)
         s8 = (self.x_psi_tilde @ zeta).reshape(3, 3)
         J = self.inertia + s8 + s8.T + T @ zeta
