@@ -77,6 +77,21 @@ def build(r):
     return out
 
 
+def critical(rows):
+    out = []
+    for x in rows:
+        a = x.get("answers", {})
+        what = {"skidpad": ("lateral_acceleration_g", "g lateral"),
+                "braking": ("steady_deceleration_g", "g"),
+                "launch": ("steady_acceleration_g", "g")}.get(x["manoeuvre"])
+        answer = (f", {a[what[0]]:.3f} {what[1]}" if what and a.get(what[0]) is not None
+                  else "")
+        out.append(f"{x['manoeuvre']} **{x['rtf_cpu']:.2f}x** CPU ({x['simulated_s']:.2f} s in "
+                   f"{x['cpu_dynamic_s']:.2f} s CPU, {x['dynamic_s']:.2f} s wall: "
+                   f"{x['rtf_dynamic']:.2f}x{answer})")
+    return "; ".join(out)
+
+
 def _case(rows, **match):
     return next((x for x in rows if all(x.get(k) == v for k, v in match.items())), None)
 
@@ -206,6 +221,8 @@ SPECS = {
                                    "tyre at mu 4.5", "connector-tyre turn", turn),
     "turn_speed": ("`turn_speed.py`", "the whole turns at the CLI's defaults",
                    "connector-tyre turn", turn),
+    "critical_speed": ("`critical_speed.py`", "skidpad, braking, launch on the slip tyre at "
+                       "the CLI's defaults", "the braking", critical),
     "loads_batch": ("`loads_batch.py`", "`chassisfe loads` Dask batch of 8 bumps at the "
                     "CLI's defaults", "1 worker", loads),
     "loads_batch_short": ("`loads_batch.py --short`", "the same, 8 short coarse bumps",
