@@ -22,8 +22,14 @@ gravity settle, the release (0.8 s), the speed ramp by the rear drive and a 0.3 
                                                          # critical_speed.json
 
 ``--repeat N`` runs each case N times and keeps the fastest (by CPU time of the dynamic part;
-the machine is shared). Each case runs in its own interpreter (exudyn's module is chosen at
-its first import).
+the machine is shared). ``--baseline SRC`` runs every manoeuvre a second time with the package
+imported from ``SRC`` (an older source tree, e.g. ``git archive <commit> src | tar -x -C
+/tmp/old``), old and new interleaved, and prints the CPU times side by side with the
+differences of the answers (the largest relative difference of the peak pickup loads, of the
+steady values). Each case runs in its own interpreter (exudyn's module is chosen at its first
+import).
+
+    python benchmarks/critical_speed.py --baseline /tmp/old/src --repeat 2
 """
 
 from __future__ import annotations
@@ -31,6 +37,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -93,12 +100,26 @@ def child(name: str) -> dict:
             "events": sorted({e["kind"] for e in s["events"]}), "answers": _answers(name, s)}
 
 
-def _run(name: str) -> dict:
+def _run(name: str, src: str | None = None) -> dict:
+    env = dict(os.environ)
+    if src:                                        # the package from another source tree
+        env["PYTHONPATH"] = os.pathsep.join([src] + [p for p in [env.get("PYTHONPATH")] if p])
     out = subprocess.run([sys.executable, __file__, "--child", name], capture_output=True,
-                         text=True)
+                         text=True, env=env)
     if out.returncode != 0:
         raise RuntimeError(out.stderr[-2000:])
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    return {**json.loads(out.stdout.strip().splitlines()[-1]), "src": src or "this tree"}
+
+
+def compare(old: dict, new: dict) -> dict:
+    """Relative differences new / old - 1 of the answers, and old / new of the CPU time."""
+    a, b = old["answers"], new["answers"]
+    peaks = [b["peak_pickup_n"][k] / v - 1 for k, v in a["peak_pickup_n"].items()
+             if k in b["peak_pickup_n"] and v > 1.0]
+    steady = {k: (b[k] / v - 1 if v and b.get(k) is not None else None)
+              for k, v in a.items() if k != "peak_pickup_n"}
+    return {"peak_pickup_max": max(peaks, key=abs) if peaks else None, "steady": steady,
+            "cpu_speedup": old["cpu_dynamic_s"] / new["cpu_dynamic_s"]}
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -108,6 +129,8 @@ def main(argv: list[str] | None = None) -> None:
                     help="comma-separated (default: braking,skidpad,launch)")
     ap.add_argument("--repeat", type=int, default=1, metavar="N",
                     help="run each case N times, keep the fastest (CPU)")
+    ap.add_argument("--baseline", metavar="SRC",
+                    help="every manoeuvre also from the package in SRC (an older source tree)")
     args = ap.parse_args(argv)
     if args.child is not None:
         print(json.dumps(child(args.child)))
@@ -118,26 +141,45 @@ def main(argv: list[str] | None = None) -> None:
             ap.error(f"unknown manoeuvre {name!r}")
     run = Run("critical_speed")
     rows = []
+    trees = [None] + ([args.baseline] if args.baseline else [])
     for name in names:
         print(f"running the {name} ...", flush=True)
-        runs = [_run(name) for _ in range(args.repeat)]
-        best = min(runs, key=lambda r: r["cpu_dynamic_s"])
-        rows.append({**best, "cpu_runs_s": [r["cpu_dynamic_s"] for r in runs],
-                     "dynamic_runs_s": [r["dynamic_s"] for r in runs]})
-    print(f"\n{'manoeuvre':10s} {'steps':>6s} {'sim s':>6s} {'dynamic s':>10s} {'RTF':>6s} "
-          f"{'CPU s':>6s} {'RTF CPU':>8s} {'Newton/step':>12s} {'matrices':>9s}")
+        runs: dict = {t: [] for t in trees}
+        for _ in range(args.repeat):                    # old and new interleaved
+            for t in trees:
+                runs[t].append(_run(name, t))
+        for t in trees:
+            best = min(runs[t], key=lambda r: r["cpu_dynamic_s"])
+            rows.append({**best, "cpu_runs_s": [r["cpu_dynamic_s"] for r in runs[t]],
+                         "dynamic_runs_s": [r["dynamic_s"] for r in runs[t]]})
+    print(f"\n{'manoeuvre':10s} {'tree':>5s} {'steps':>6s} {'sim s':>6s} {'dynamic s':>10s} "
+          f"{'RTF':>6s} {'CPU s':>6s} {'RTF CPU':>8s} {'Newton/step':>12s} {'matrices':>9s}")
     for r in rows:
         newton = sum(p["newton_iterations"] for p in r["phases"])
         jac = sum(p["jacobians"] for p in r["phases"])
-        print(f"{r['manoeuvre']:10s} {r['steps']:6d} {r['simulated_s']:6.2f} "
+        tree = "new" if r["src"] == "this tree" else "old"
+        print(f"{r['manoeuvre']:10s} {tree:>5s} {r['steps']:6d} {r['simulated_s']:6.2f} "
               f"{r['dynamic_s']:10.2f} {r['rtf_dynamic']:6.2f} {r['cpu_dynamic_s']:6.2f} "
               f"{r['rtf_cpu']:8.2f} {newton / max(r['steps'], 1):12.2f} {jac:9d}")
     for r in rows:
         a = {k: v for k, v in r["answers"].items() if k != "peak_pickup_n"}
         peak = max(r["answers"]["peak_pickup_n"].values(), default=None)
-        print(f"  {r['manoeuvre']}: completed {r['completed']}, {a}, largest peak pickup load "
-              f"{peak} N, events {r['events']}")
-    run.write(json_path(args, "critical_speed"), rows)
+        print(f"  {r['manoeuvre']} ({r['src']}): completed {r['completed']}, {a}, largest peak "
+              f"pickup load {peak} N, events {r['events']}")
+    for new in rows:
+        old = next((r for r in rows if r["manoeuvre"] == new["manoeuvre"]
+                    and r["src"] != "this tree"), None)
+        if old is None or new["src"] != "this tree":
+            continue
+        d = new["against_baseline"] = compare(old, new)
+        steady = ", ".join(f"{k} {v * 100:+.4f} %" for k, v in d["steady"].items()
+                           if v is not None)
+        print(f"  {new['manoeuvre']}: old -> new tree: CPU {old['cpu_dynamic_s']:.2f} -> "
+              f"{new['cpu_dynamic_s']:.2f} s (x{d['cpu_speedup']:.2f}), RTF CPU "
+              f"{old['rtf_cpu']:.2f} -> {new['rtf_cpu']:.2f}, wall RTF {old['rtf_dynamic']:.2f} "
+              f"-> {new['rtf_dynamic']:.2f}; {steady}; largest peak pickup load difference "
+              f"{(d['peak_pickup_max'] or 0) * 100:+.4f} %")
+    run.write(json_path(args, "critical_speed", "baseline" if args.baseline else ""), rows)
 
 
 if __name__ == "__main__":

@@ -80,15 +80,20 @@ def build(r):
 def critical(rows):
     out = []
     for x in rows:
+        if x.get("src", "this tree") != "this tree":
+            continue
         a = x.get("answers", {})
         what = {"skidpad": ("lateral_acceleration_g", "g lateral"),
                 "braking": ("steady_deceleration_g", "g"),
                 "launch": ("steady_acceleration_g", "g")}.get(x["manoeuvre"])
         answer = (f", {a[what[0]]:.3f} {what[1]}" if what and a.get(what[0]) is not None
                   else "")
+        b = x.get("against_baseline")
+        before = (f"; old tree x{b['cpu_speedup']:.2f} slower, peaks "
+                  f"{(b['peak_pickup_max'] or 0) * 100:+.3f} %" if b else "")
         out.append(f"{x['manoeuvre']} **{x['rtf_cpu']:.2f}x** CPU ({x['simulated_s']:.2f} s in "
                    f"{x['cpu_dynamic_s']:.2f} s CPU, {x['dynamic_s']:.2f} s wall: "
-                   f"{x['rtf_dynamic']:.2f}x{answer})")
+                   f"{x['rtf_dynamic']:.2f}x{answer}{before})")
     return "; ".join(out)
 
 
@@ -113,6 +118,13 @@ def bump(rows):
         if b:
             out.append(f"peer {b['module']}: {b['rtf_dynamic']:.2f}x (fast module "
                        f"x{b['dynamic_s'] / a['dynamic_s']:.2f})")
+    old = next((x for x in rows if x.get("baseline")), None)
+    if cases and old:
+        a = cases[0]
+        out.append(f"the older tree: CPU {old['cpu_dynamic_s']:.2f} -> {a['cpu_dynamic_s']:.2f} s "
+                   f"(RTF CPU {old['rtf_cpu']:.2f}x -> {a['rtf_cpu']:.2f}x), Newton "
+                   f"{old['newton_iterations']} -> {a['newton_iterations']} ({old['jacobians']} -> "
+                   f"{a['jacobians']} matrices)")
     return "; ".join(out)
 
 
@@ -125,8 +137,12 @@ def turn(rows):
         sat = x.get("saturation") or []
         o = x.get("options", {})
         extra = f", mu {o['mu']:g}" if x["tyre"] == "rolling" and o else ""
+        old = next((y for y in rows if y["tyre"] == x["tyre"] and y["src"] != "this tree"
+                    and y.get("wheel_first", True)), None)
+        cpu = (f"; CPU {x['rtf_cpu']:.2f}x" + (f", the older tree {old['rtf_cpu']:.2f}x"
+                                                if old else "")) if "rtf_cpu" in x else ""
         out.append(f"{x['tyre']} **{x['rtf_dynamic']:.2f}x** ({x['simulated_s']:.2f} s in "
-                   f"{x['dynamic_s']:.2f} s{extra}"
+                   f"{x['dynamic_s']:.2f} s{extra}{cpu}"
                    + (f"; {len(sat)} tyre(s) saturated" if sat else "") + ")")
     if peer:
         out.append("wheels / peer: " + ", ".join(
@@ -213,6 +229,9 @@ SPECS = {
                                      "car build: no cache, miss, hit", "no cache", bump),
     "bump_speed": ("`bump_speed.py --repeat 2`", "the whole Table 6.2 bump at the CLI's "
                    "defaults", "exudyn's default module", bump),
+    "bump_speed_baseline": ("`bump_speed.py --baseline SRC`", "the whole Table 6.2 bump at the "
+                            "CLI's defaults, and the older tree SRC", "exudyn's default "
+                            "module; the older tree (ce492d2)", bump),
     "bump_speed_quick": ("`bump_speed.py --quick`", "a 1.5 s ramp + hold bump", "exudyn's "
                          "default module", bump),
     "turn_speed_quick": ("`turn_speed.py --quick`", "turns on three tyres at the CLI's "
@@ -221,8 +240,14 @@ SPECS = {
                                    "tyre at mu 4.5", "connector-tyre turn", turn),
     "turn_speed": ("`turn_speed.py`", "the whole turns at the CLI's defaults",
                    "connector-tyre turn", turn),
+    "turn_speed_baseline": ("`turn_speed.py --baseline SRC`", "the whole turns at the CLI's "
+                            "defaults, and the older tree SRC interleaved",
+                            "connector-tyre turn; the older tree (ce492d2)", turn),
     "critical_speed": ("`critical_speed.py`", "skidpad, braking, launch on the slip tyre at "
                        "the CLI's defaults", "the braking", critical),
+    "critical_speed_baseline": ("`critical_speed.py --baseline SRC`", "the same, and the "
+                                "older tree SRC interleaved", "the older tree (ce492d2)",
+                                critical),
     "loads_batch": ("`loads_batch.py`", "`chassisfe loads` Dask batch of 8 bumps at the "
                     "CLI's defaults", "1 worker", loads),
     "loads_batch_short": ("`loads_batch.py --short`", "the same, 8 short coarse bumps",
