@@ -31,8 +31,14 @@ from ..mbd.vehicle import DOF_NAMES, TABLE_6_2, VehicleMBD
 from .tyres.wheels import add_wheels, attach_wheel_sensors
 
 #: modified Newton on wheels: how slowly it may contract (and for how many iterations) before
-#: it builds a new Jacobian, the costly part with a flexible chassis
-WHEEL_NEWTON = SolverSettings(newton_contractivity=0.5, newton_iterations=8)
+#: it builds a new Jacobian, the costly part with a flexible chassis; Newton's relative
+#: tolerance 1e-5 as the bump's and the turns' (issue 28 item 3, the skidpad at the CLI's
+#: defaults against a reference at 1e-7: 1263 iterations and 29 Jacobians instead of 1477
+#: and 37 at 1e-6, the turn's peak pickup loads within 0.09 % (FLCAF1 0.4 N; 1e-6: 0.002 %),
+#: below the 0.30 % the 10 ms steps themselves leave against 5 ms; the steady lateral
+#: acceleration within 2e-6; braking and launch: docs/multibody.md)
+WHEEL_NEWTON = SolverSettings(newton_contractivity=0.5, newton_iterations=8,
+                              newton_tolerance=1e-5)
 ROLLING = DOF_NAMES               # ground nodes after the switch: all pinned (they carry nothing)
 
 
