@@ -15,9 +15,19 @@ takes beyond one is the rent of the aged matrix. Once the rent since the last ma
 the price, the next step renews it: a schedule within about twice the clairvoyant one, and a
 matrix that converges in one iteration a step is never renewed. Where a fresh matrix does
 not converge faster (across a bump even one renewed every step needed 1.9 iterations a step)
-renewing cannot pay: when the ``WINDOW`` steps after a renewal still need more than one
-iteration each, the price doubles (up to ``MAX_DOUBLINGS`` times); a renewal that pays
-resets it."""
+renewing cannot pay: when the ``WINDOW`` steps after a renewal need more than one iteration
+each and no fewer than the step before the renewal, the price doubles (up to
+``MAX_DOUBLINGS`` times); a renewal that pays resets it.
+
+A renewal pays if it brings the iterations down, not only down to one: on spinning wheels
+(the slip tyre's stiff loads and their differenced Jacobian) and in the connector-tyre turn a
+fresh matrix takes two iterations a step and an aged one creeps up to five or more (the car
+yaws and the tyres' Jacobian turns with it; on the slip tyre the slip stiffness over the
+speed changes along the ramp). Judged against one, every renewal there looked unpaid, the
+price doubled to its cap and the matrix aged until exudyn's own trigger
+(``maxModifiedNewtonIterations``) fired: 4.2 iterations a step over the connector turn, 4.3
+over the skidpad's ramp. (Counting the rent beyond the fresh matrix's two instead kept a
+matrix at two iterations a step in the slip turn's hold, where a fresh one takes one.)"""
 
 from __future__ import annotations
 
@@ -45,6 +55,7 @@ class NewtonMatrixRenewal:
         self._ours = False               # the current matrix is one this rule asked for
         self._after: list[int] = []      # iterations of the first steps on the matrix
         self._rent = 0
+        self._before = 0                 # iterations of the step before the last request
 
     def __call__(self) -> None:
         it = self.solver.it
@@ -61,10 +72,12 @@ class NewtonMatrixRenewal:
         if len(self._after) < WINDOW:
             self._after.append(last_step)
             if len(self._after) == WINDOW and self._ours:
-                paid = min(self._after) <= 1
+                fresh = min(self._after)
+                paid = fresh <= 1 or fresh < self._before
                 self.price = self.cost if paid else min(
                     2 * self.price, self.cost * 2 ** MAX_DOUBLINGS)
         if self._rent > self.price and not self._requested:
             self.solver.conv.jacobianUpdateRequested = True
             self._requested = True
+            self._before = last_step
             self.renewals += 1
