@@ -122,6 +122,18 @@ def turn(rows):
 
 
 def loads(r):
+    if "summary" in r:                          # issue 28 item 5: repeats, alternately
+        m = r["summary"]
+        med = {n: sorted(x["batch_s"] for x in r["runs"] if x["workers"] == n)
+               for n in (1, r["workers"])}
+        mid = {n: v[len(v) // 2] for n, v in med.items()}
+        return (f"{r['tasks']} tasks x {len(r['pairs'])} pairs: batch 1 worker "
+                f"{mid[1]:.1f} s, {r['workers']} workers {mid[r['workers']]:.1f} s (medians): "
+                f"**{m['speedup_median']:.2f}x** median, {m['speedup_min']:.2f}x min (CPU-implied"
+                f" ideal {m['cpu_implied_ideal_median']:.2f}x); overhead "
+                f"{m['overhead_share_median']:.1%} of a batch (max {m['overhead_share_max']:.1%})"
+                + ("" if r.get("warm", True) else ", no warm-up")
+                + (", cold cache" if r.get("cold") else ""))
     s = r["sides"]
     one, two = s["1"], s[str(r["workers"])]
     return (f"{r['tasks']} tasks: 1 worker {one['wall_s']:.1f} s, {r['workers']} workers "
@@ -206,10 +218,16 @@ SPECS = {
                                    "tyre at mu 4.5", "connector-tyre turn", turn),
     "turn_speed": ("`turn_speed.py`", "the whole turns at the CLI's defaults",
                    "connector-tyre turn", turn),
-    "loads_batch": ("`loads_batch.py`", "`chassisfe loads` Dask batch of 8 bumps at the "
-                    "CLI's defaults", "1 worker", loads),
+    "loads_batch": ("`loads_batch.py`", "`chassisfe loads` Dask batch of 8 bumps (speed "
+                    "swept, the CLI's mesh, 20 modes, 1 s ramp, 0.5 s hold), warm workers",
+                    "1 worker, alternately", loads),
     "loads_batch_short": ("`loads_batch.py --short`", "the same, 8 short coarse bumps",
                           "1 worker", loads),
+    "loads_batch_cold": ("`loads_batch.py --cold`", "the same, an empty reduction cache "
+                         "each run (the shared reduction built once)", "1 worker", loads),
+    "loads_batch_cold_nowarm": ("`loads_batch.py --cold --no-warm`", "the same, no warm-up "
+                                "(every worker's first task builds the reduction)",
+                                "1 worker", loads),
     "optimise_speed": ("`optimise_speed.py`", "sizing: evaluation, SLSQP, NSGA-II "
                        "generation", "1 worker", optimise),
     "optimise_speed_layups": ("`optimise_speed.py --layups`", "Semi-monocoque layups: "

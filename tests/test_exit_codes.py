@@ -230,13 +230,14 @@ def test_a_failed_task_writes_the_rest_and_exits_3(tmp_path, monkeypatch):
     """One task fails in its worker (stood in for by the batch here; on Dask:
     tests/test_distill.py): the folder holds the quasi-static cases, summary.json marks the
     failed task, the console says so, exit code 3."""
-    def batch(vehicle, tasks, n_workers=2, scheduler=None, progress=None):
+    def batch(vehicle, tasks, n_workers=2, scheduler=None, progress=None, started=None):
         out = [TaskResult(t, None, "SolverError: the manoeuvre failed", restarts=1)
                for t in tasks]
         for k, r in enumerate(out):
             progress(r, k + 1, len(out))
         return out
     monkeypatch.setattr(loads, "run_batch", batch)
+    monkeypatch.setattr(loads, "start_batch", lambda *a, **k: None)    # no cluster to warm
     out = tmp_path / "out"
     result = run_cli(["loads", str(EXAMPLE), "--out", str(out), *COARSE, "--manoeuvres",
                       "bump"], code=3)
@@ -334,7 +335,8 @@ def test_a_worker_killed_under_a_task_is_recorded(tmp_path):
         def kill_once():
             t_end = time.time() + 120
             while time.time() < t_end and not killed:
-                busy = [w for w, keys in watcher.processing().items() if keys]
+                busy = [w for w, keys in watcher.processing().items()     # not a warm-up
+                        if any(str(k).startswith("task-") for k in keys)]
                 if busy:
                     time.sleep(2.0)                 # inside the run
                     pids = watcher.run(os.getpid)

@@ -9,12 +9,20 @@ memory each. ``--scheduler`` is ``tcp://host:port`` (``host:port`` is read as tc
 is accepted); a port where nothing answers, or something that is not a Dask scheduler, is a
 one-line error within :data:`CONNECT_TIMEOUT` + :data:`CLIENT_TIMEOUT` seconds (a TCP probe,
 then Dask's own handshake), before any model is built.
+
+:class:`StartingClient` starts the embedded cluster (or connects) in a background thread, so a
+command reads its inputs and does its own work while the workers start; :meth:`join
+<StartingClient.join>` hands over the client, :meth:`close <StartingClient.close>` stops it,
+interrupted or not.
 """
 
 from __future__ import annotations
 
 import os
 import socket
+import threading
+import time
+from typing import Any
 from urllib.parse import urlsplit
 
 from ..errors import InputError
@@ -75,6 +83,103 @@ def local_cluster(workers: int):
         raise
     quiet_distributed()
     return cluster
+
+
+class StartingClient:
+    """A Dask client being made in a background thread: on an embedded :func:`local_cluster`
+    of ``workers`` processes, or on the scheduler at ``scheduler`` (:func:`connect`), then
+    ``then(client)`` (e.g. warm-up tasks submitted, not awaited) in the same thread. The
+    calling thread goes on with its own work meanwhile; :meth:`join` waits for the client
+    (the thread's exception, an InputError of :func:`connect` say, raised there),
+    :meth:`close` closes it. ``started_s`` / ``ready_s``: when the start began / the client
+    was ready (``time.perf_counter()``)."""
+
+    def __init__(self, workers: int = 2, scheduler: str | None = None, then=None):
+        self.workers, self.scheduler, self.then = workers, scheduler, then
+        self.client: Any = None
+        self.cluster: Any = None
+        self.after: object = None                  # what ``then`` returned
+        self.error: BaseException | None = None
+        self.started_s, self.ready_s = time.perf_counter(), float("nan")
+        self._closing = False
+        self._thread = threading.Thread(target=self._start, name="chassisfe-dask-start",
+                                        daemon=True)
+        self._thread.start()
+
+    def _start(self) -> None:
+        try:
+            from dask.distributed import Client
+
+            if self.scheduler is None:
+                self.cluster = local_cluster(int(self.workers))
+                if self._closing:
+                    return
+                self.client = Client(self.cluster)
+            else:
+                self.client = connect(self.scheduler)
+            if self.then is not None and not self._closing:
+                self.after = self.then(self.client)
+            self.ready_s = time.perf_counter()
+        except BaseException as exc:       # re-raised by join(); never printed by threading
+            self.error = exc
+
+    def join(self):
+        """The client once started (waiting for it); the start's exception otherwise."""
+        while self._thread.is_alive():         # short waits: Ctrl-C stays deliverable
+            self._thread.join(0.1)
+        if self.error is not None:
+            raise self.error
+        return self.client
+
+    def close(self, interrupted: bool = False, wait: bool = True) -> None:
+        """Close the client and the cluster; ``interrupted`` (Ctrl-C, perhaps before the
+        start finished): the workers are terminated first (:func:`abandon_cluster`), the
+        start is given a few seconds to give up, and whatever it left is stopped too. Not
+        ``wait``: closed in a background thread (a cluster's close takes seconds), which
+        :meth:`wait_closed` waits for."""
+        self._closing = True
+        if not wait and not interrupted:
+            self._closer = threading.Thread(target=self._close_quietly, daemon=True,
+                                            name="chassisfe-dask-close")
+            self._closer.start()
+            return
+        closer = getattr(self, "_closer", None)
+        if closer is not None and closer.is_alive():      # closing already
+            if interrupted:
+                abandon_cluster()
+            else:
+                self.wait_closed()
+            return
+        if interrupted:
+            abandon_cluster()
+            self._thread.join(5.0)
+            abandon_cluster()
+            close_cluster(self.client, self.cluster)
+            return
+        try:
+            while self._thread.is_alive():
+                self._thread.join(0.1)
+        except KeyboardInterrupt:
+            self.close(interrupted=True)
+            raise
+        close_cluster(self.client, self.cluster)
+
+    def _close_quietly(self) -> None:
+        try:
+            self.close()
+        except BaseException:                # never printed by threading; workers stopped
+            abandon_cluster()
+
+    def wait_closed(self) -> None:
+        """Wait for a close in the background (:meth:`close` ``wait=False``); on Ctrl-C the
+        workers are terminated instead."""
+        closer = getattr(self, "_closer", None)
+        try:
+            while closer is not None and closer.is_alive():
+                closer.join(0.1)
+        except KeyboardInterrupt:
+            abandon_cluster()
+            raise
 
 
 def close_cluster(client, cluster) -> None:
@@ -200,5 +305,5 @@ def worker_restarts(client, keys) -> dict[str, int]:
         return {}
 
 
-__all__ = ["WORKERS_PER_CORE", "check_scheduler", "check_workers", "connect", "max_workers",
-           "parse_scheduler", "probe", "worker_restarts"]
+__all__ = ["WORKERS_PER_CORE", "StartingClient", "check_scheduler", "check_workers", "connect",
+           "max_workers", "parse_scheduler", "probe", "worker_restarts"]
