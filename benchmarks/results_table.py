@@ -221,6 +221,9 @@ SPECS = {
     "loads_batch": ("`loads_batch.py`", "`chassisfe loads` Dask batch of 8 bumps (speed "
                     "swept, the CLI's mesh, 20 modes, 1 s ramp, 0.5 s hold), warm workers",
                     "1 worker, alternately", loads),
+    "loads_batch_rerun": ("`loads_batch.py --json results/loads_batch_rerun.json`",
+                          "the same, run again right after (the load falling)",
+                          "1 worker, alternately", loads),
     "loads_batch_short": ("`loads_batch.py --short`", "the same, 8 short coarse bumps",
                           "1 worker", loads),
     "loads_batch_cold": ("`loads_batch.py --cold`", "the same, an empty reduction cache "
