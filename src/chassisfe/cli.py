@@ -109,7 +109,10 @@ def configure_logging(verbose: int = 0, quiet: bool = False) -> None:
                         handlers=[RichHandler(console=console, show_time=False,
                                               show_path=False, markup=False)])
     logging.getLogger("chassisfe").setLevel(own)
-    logging.getLogger("distributed").setLevel(logging.NOTSET)   # its import set it to INFO
+    # the libraries follow the root: distributed's import set it to INFO, and a cluster
+    # abandoned on Ctrl-C (analyses/cluster.abandon_cluster) silences asyncio and distributed
+    for library in ("distributed", "asyncio"):
+        logging.getLogger(library).setLevel(logging.NOTSET)
     console.quiet = quiet
 
 
