@@ -59,13 +59,13 @@ def deceleration_profile(t0: float, v0, decel: float, onset: float):
 
 
 @dataclass(frozen=True)
-class BrakingOptions(StraightLine):
-    """Straight-line braking (module docstring), the approach of :class:`StraightLine`. SI:
-    ``decel`` the target deceleration (m/s^2, > 0), ``bias`` the front share of the
-    brake torque, ``end_speed`` where the braking step ends, ``onset`` (s) the deceleration's
-    rise, ``brake_step`` (s), ``brakes`` the brake controller's time constants, ``lock_slip``
-    the slip ratio of a locked wheel (event), ``steady_delay`` (s) after the onset before the
-    steady window."""
+class Brakes:
+    """The brakes' fields of a manoeuvre that brakes (straight, or in a turn), declared once.
+    SI: ``decel`` the target deceleration (m/s^2, > 0), ``bias`` the front share of the brake
+    torque, ``end_speed`` where the braking ends, ``onset`` (s) the deceleration's rise,
+    ``brake_step`` (s), ``brakes`` the brake controller's time constants, ``lock_slip`` the
+    slip ratio of a locked wheel (event). A base before the approach's spec, whose checks run
+    first."""
 
     decel: float = G
     bias: float = 0.6
@@ -74,13 +74,25 @@ class BrakingOptions(StraightLine):
     brake_step: float = 0.005
     brakes: SpeedController = field(default=SpeedController(tau=0.1, integral_time=0.5))
     lock_slip: float = -0.3
+
+    def __post_init__(self):
+        super().__post_init__()                       # the approach's spec (StraightLine's)
+        check_positive(self, ("decel", "brake_step"))
+        check_fraction(self, "bias")
+
+
+@dataclass(frozen=True)
+class BrakingOptions(Brakes, StraightLine):
+    """Straight-line braking (module docstring): the approach of :class:`StraightLine`, the
+    brakes of :class:`Brakes`; ``steady_delay`` (s) after the onset before the steady
+    window."""
+
     steady_delay: float = 0.15
     name: ClassVar[str] = "braking"
 
     def __post_init__(self):
         super().__post_init__()
-        check_positive(self, ("decel", "brake_step", "onset"))
-        check_fraction(self, "bias")
+        check_positive(self, ("onset",))
         if not (1.0 <= self.end_speed < self.speed):
             raise InputError(f"must be at least 1 m/s and below the speed {self.speed:g}, got "
                              f"{self.end_speed!r}", field="end_speed")

@@ -30,7 +30,7 @@ from ..mbd.vehicle import VehicleMBD
 from ..model.tyre import magic_formula
 from ..model.vehicle import Vehicle
 from ..units import STANDARD_GRAVITY as G
-from .braking import add_braking, brake_variables, lock_events
+from .braking import Brakes, add_braking, brake_variables, lock_events
 from .connector_turn import turn_variables
 from .drivers import SteeringGains, YawRateSteering
 from .on_wheels import (ROLLING, acceleration_variables, chassis_acceleration, contact_variables,
@@ -229,29 +229,23 @@ class SkidpadOptions(StraightLine):
 
 
 @dataclass(frozen=True)
-class BrakingInTurnOptions(SkidpadOptions):
-    """The skidpad state for ``corner_time`` s of steady turn, then braking at ``decel``
-    (m/s^2) with front share ``bias`` for ``brake_time`` s (or to ``end_speed``), the
-    steering controller holding the radius."""
+class BrakingInTurnOptions(Brakes, SkidpadOptions):
+    """The skidpad state for ``corner_time`` s of steady turn, then braking (the brakes of
+    :class:`~chassisfe.manoeuvres.braking.Brakes`, at half a g) for ``brake_time`` s (or to
+    ``end_speed``), the steering controller holding the radius; ``combined_limit`` the
+    friction-ellipse use counted as combined slip (event)."""
 
     margin: float = 0.8
     angle: float = math.radians(75.0)
     decel: float = 0.5 * G
-    bias: float = 0.6
     corner_time: float = 0.5
     brake_time: float = 0.4
-    end_speed: float = 2.0
-    onset: float = 0.1
-    brake_step: float = 0.005
-    brakes: SpeedController = field(default=SpeedController(tau=0.1, integral_time=0.5))
-    lock_slip: float = -0.3
     combined_limit: float = 0.98
     name: ClassVar[str] = "braking in a turn"
 
     def __post_init__(self):
         super().__post_init__()
-        check_positive(self, ("decel", "corner_time", "brake_time", "brake_step"))
-        check_fraction(self, "bias")
+        check_positive(self, ("corner_time", "brake_time"))
 
     @property
     def brake_start(self) -> float:
