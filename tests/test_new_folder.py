@@ -1,6 +1,7 @@
 """``chassisfe new``: a starting vehicle folder from a frame and a hardpoint table."""
 
 import numpy as np
+import pytest
 import yaml
 from cli_runner import run_cli as _run
 
@@ -20,9 +21,13 @@ def test_new_folder_from_node_line_files_loads_and_checks(tmp_path):
           str(CAR / "hardpoints.csv")])
     assert sorted(p.name for p in folder.iterdir()) == ["design.yaml", "hardpoints.csv",
                                                         "lines.inp", "nodes.inp",
-                                                        "suspension.yaml", "vehicle.yaml"]
+                                                        "suspension.yaml", "tyres.yaml",
+                                                        "vehicle.yaml"]
     v = load_vehicle(folder)
     ref = load_vehicle(CAR)
+    # the placeholder tyre: the example's published set, on the table's tyre radius
+    assert dict(v.tyre.coefficients) == dict(load_vehicle(EXAMPLE).tyre.coefficients)
+    assert v.tyre.r0 == pytest.approx(np.mean([a.tyre.radius for a in v.suspension.axles.values()]))
     for c in ref.suspension.corners:
         assert np.allclose(v.suspension.corner(c.name).point("WHEEL_CENTRE"),
                            c.point("WHEEL_CENTRE"), atol=1e-9)

@@ -1,7 +1,8 @@
 """A team's own car through the whole design chain (issue 24, item 6 and "Must show"): the
 walk-through of docs/own-car.md ("From the table to the reserve factors") run as written, its
 ``out/deck`` in a temporary folder: make_inputs -> new -> check -> study -> loads -> strength
---loads -> optimise -> a short bump -> a short turn on examples/deck_table's inputs, and the
+--loads -> optimise -> a short bump -> a short turn -> a short braking on the slip tyre ``new``
+wrote on examples/deck_table's inputs, and the
 same commands from check on for examples/pushrod_arb. Every command exits 0 and writes its
 outputs; every load case balances the chassis's own inertia, by hand (Newton and Euler with
 the mass, centre and inertia of the tubes' geometry) and by the code's balance, to 1e-6 of its
@@ -49,6 +50,7 @@ OUTPUTS = {                      # what each command must write
     "bump": ("history.nc", "summary.json", "fig_6_10_front_pickups.png",
              "fig_6_11_rear_pickups.png", "report.html"),
     "turn": ("history.nc", "summary.json", "report.html"),
+    "braking": ("history.nc", "summary.json", "braking_tyres.png"),
 }
 
 
@@ -312,7 +314,7 @@ def test_the_optimised_car_meets_its_targets(chain):
 
 
 @slow
-@pytest.mark.parametrize("manoeuvre", ["bump", "turn"])
+@pytest.mark.parametrize("manoeuvre", ["bump", "turn", "braking"])
 def test_the_manoeuvres_recorded_loads_balance_the_chassis(chain, manoeuvre):
     """Pickups (off-frame ones under their own names), occupants, the drive and gravity give
     the chassis its m a at every sample (tests/test_own_car_manoeuvre.py's check, from the
@@ -333,6 +335,28 @@ def test_the_manoeuvres_recorded_loads_balance_the_chassis(chain, manoeuvre):
     print(f"\n{chain.name} {manoeuvre}: largest pickup load {largest:.0f} N, Newton residual "
           f"{share:.1e} of it")
     assert share < 1e-3
+
+
+@slow
+def test_braking_on_the_starter_tyre_holds_its_target(chain):
+    """The tyres.yaml new writes (or the example's) carries the braking: the 0.8 g the
+    walk-through asks within 3 %, from within 5 % of its 8 m/s, no event (no lock, no
+    friction limit, speed and deceleration reached), and Newton's law along the car: the
+    tyres' longitudinal forces are -m a over the steady window (2 %)."""
+    import xarray as xr
+
+    folder = chain.outputs["braking"]
+    s = json.loads((folder / "summary.json").read_text())
+    assert s["completed"] and not s["events"], s["events"]
+    assert s["steady_deceleration_g"] == pytest.approx(0.8, rel=0.03)
+    assert s["speed_at_brake_start_m_per_s"] == pytest.approx(8.0, rel=0.05)
+    lo, hi = s["steady_window_s"]
+    with xr.open_dataset(folder / "history.nc") as ds:
+        t = ds["time"].values
+        w = (t >= lo) & (t <= hi) & np.r_[True, np.diff(t) > 1e-12]
+        fx = float(ds["tyre_fx"].values[w].sum(axis=1).mean())
+        mass = float(ds.attrs["vehicle_mass_kg"])
+    assert fx == pytest.approx(-mass * s["steady_deceleration_m_per_s2"], rel=0.02)
 
 
 @slow

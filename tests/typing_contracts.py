@@ -1,7 +1,8 @@
 """What mypy checks of the contracts (``.ci/run``: ``mypy``, files in pyproject.toml): every
 manoeuvre spec and every contract object the runner runs is a ``Manoeuvre``, every tyre model
-a ``TyreModel`` and every tyre on wheels a ``WheelTyre`` (structurally: the Protocols of
-manoeuvres/contract.py and manoeuvres/tyres/models.py). Not a test module: nothing here
+a ``TyreModel``, every tyre on wheels a ``WheelTyre`` and every tyre law a ``TyreLaw``
+(structurally: the Protocols of manoeuvres/contract.py, manoeuvres/tyres/models.py and
+model/tyre_law.py). Not a test module: nothing here
 runs."""
 
 from chassisfe.manoeuvres.braking import BrakingOptions
@@ -14,6 +15,8 @@ from chassisfe.manoeuvres.speed_step import SpeedStep
 from chassisfe.manoeuvres.tyres.models import (ConnectorTyre, RollingTyre, SlipTyre, TyreModel,
                                                WheelTyre)
 from chassisfe.manoeuvres.wheel_turn import WheelTurn
+from chassisfe.model.tyre import MagicFormulaTyre
+from chassisfe.model.tyre_law import TyreLaw
 
 
 def bump(m: BumpOptions) -> Manoeuvre:
@@ -57,4 +60,8 @@ def rolling_tyre(t: RollingTyre) -> WheelTyre:
 
 
 def slip_tyre(t: SlipTyre) -> WheelTyre:
+    return t
+
+
+def magic_formula(t: MagicFormulaTyre) -> TyreLaw:
     return t

@@ -76,6 +76,7 @@ corners:
     - N40
     - N37
 suspension: suspension.yaml
+tyres: tyres.yaml
 allowables:
   CRMO:
     yield_mpa: 305.0

@@ -19,6 +19,7 @@ corners:                  # wheel centres and the twist's rigid-spider pickups
   LR: {wheel_centre: [203.2, -596.9, -254.0], pickups: [N52, N62, N50, N60, N58]}
   RR: {wheel_centre: [203.2, 596.9, -254.0], pickups: [N53, N63, N51, N61, N59]}
 suspension: suspension.yaml
+tyres: tyres.yaml         # the slip tyre: the fsae2012 example's set (254 mm tyres, the same radius)
 allowables:               # frame.inp's *MATERIAL gives no strengths: the rules' steel (F.3.4.2)
   STEEL4130: {yield_mpa: 305, welded_yield_mpa: 180, ultimate_mpa: 365, welded_ultimate_mpa: 300,
               source: "Formula SAE Rules 2021, F.3.4.2 (any steel)"}

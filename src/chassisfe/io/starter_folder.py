@@ -3,7 +3,10 @@ docs/own-car.md "A new vehicle folder"): the frame's files and the table copied 
 ``vehicle.yaml`` with the twist stations derived by the rule of :mod:`chassisfe.model.layout`
 and the corners' wheel centres and spider pickups from the table, and a ``suspension.yaml``
 naming the table, its layout read off the table's roles, its springs, tyres, masses and
-sections placeholders marked ``EDIT``; the ``allowables:`` of a tube material without
+sections placeholders marked ``EDIT``; a ``tyres.yaml`` for the slip tyre (the published
+Magic Formula set of :data:`~chassisfe.model.tyre.PACEJKA_205_60R15` at an FSAE corner load,
+on the table's tyre radius: a placeholder, so that braking, the launch, the skidpad and the
+slip turn run on the folder as written); the ``allowables:`` of a tube material without
 strengths and a ``design.yaml`` (io/starter_design.py), so that ``strength`` and ``optimise``
 run on the folder as written. The caller stages the folder (io/outdir.py) and reads
 it back before it is swapped in, so a folder that would not load is never written.
@@ -21,6 +24,7 @@ import yaml
 from ..model.frame import Frame
 from ..model.layout import RULE, derive_stations
 from ..model.spider import spread
+from ..model.tyre import PACEJKA_205_60R15
 from ..units import length_factor
 from .bare_frame import table_corners
 from .hardpoint_table import HardpointTable, read_hardpoint_table
@@ -32,6 +36,9 @@ AXLE_PLACEHOLDER = {
     "spring": {"stiffness_n_per_mm": 30.0, "damping_ns_per_mm": 2.0, "travel_mm": 25.0},
     "tyre": {"stiffness_n_per_mm": 120.0, "damping_ns_per_mm": 0.1, "radius_mm": 254.0},
     "upright_mass_kg": 1.2, "wheel_mass_kg": 7.0, "camber_deg": 0.0}
+#: the starter tyre's nominal load: an FSAE corner load (a ~250 kg car with its driver on four
+#: wheels), the nominal-load scaling LFZO = 600 N / FNOMIN of Pacejka's Sec. 4.3.2
+TYRE_CORNER_LOAD_N = 600.0
 MEMBERS_PLACEHOLDER = {"control_arm": "625035", "pull_rod": "625049", "tie_rod": "500049",
                        "bell_crank": {"shape": "rectangle", "width_mm": 25.4,
                                       "height_mm": 6.35, "material": "aluminium",
@@ -50,6 +57,21 @@ def _axle_spec(table: HardpointTable, axle: str) -> tuple[dict, list[str]]:
         del spec["tyre"]["radius_mm"]
     spec.update(keys)
     return spec, notes
+
+
+def starter_tyre(radius_m: float) -> str:
+    """tyres.yaml of the starter folder: Pacejka's published set (Table A3.1) moved to
+    :data:`TYRE_CORNER_LOAD_N` by its own nominal-load scaling, made symmetric (one set on
+    every wheel), with the car's unloaded radius ``radius_m``."""
+    t = PACEJKA_205_60R15
+    doc = {"name": f"{t.name} at {TYRE_CORNER_LOAD_N:.0f} N",
+           "source": t.source, "FNOMIN": t.fz0, "UNLOADED_RADIUS": round(radius_m, 6),
+           "symmetric": True, "scaling": {"LFZO": TYRE_CORNER_LOAD_N / t.fz0},
+           "coefficients": dict(t.coefficients)}
+    return ("# Written by chassisfe new: a placeholder tyre to EDIT (docs/tyres-and-masses.md).\n"
+            "# Pacejka's reference 205/60R15 at an FSAE corner load (LFZO), on the hardpoint\n"
+            "# table's tyre radius; no FSAE-size set is public: put your own fit here.\n"
+            + yaml.safe_dump(doc, sort_keys=False))
 
 
 def write_starter(stage: Path, name: str, frame: Frame, frame_files: dict[str, Path],
@@ -77,7 +99,7 @@ def write_starter(stage: Path, name: str, frame: Frame, frame_files: dict[str, P
                                                      for v in c.wheel_centre],
                                     "pickups": list(c.pickups)}
                            for c in corners.values()},
-               "suspension": "suspension.yaml"}
+               "suspension": "suspension.yaml", "tyres": "tyres.yaml"}
     allowables, other = starter_allowables(frame)
     if allowables:
         vehicle["allowables"] = allowables
@@ -86,6 +108,13 @@ def write_starter(stage: Path, name: str, frame: Frame, frame_files: dict[str, P
         if table.axle(corner) not in axles:
             axles[table.axle(corner)], more = _axle_spec(table, table.axle(corner))
             notes += more
+    # the tyre radius the axle's block gives, or the table states (its reader fills it in)
+    radii = [float(spec["tyre"]["radius_mm"]) if "radius_mm" in spec["tyre"]
+             else float(table.layout[axle]["tyre_radius_mm"].value)
+             for axle, spec in axles.items()]
+    (stage / "tyres.yaml").write_text(starter_tyre(float(np.mean(radii)) * 1e-3))
+    other.append("tyres.yaml: Pacejka's 205/60R15 set at a 600 N corner load, a placeholder: "
+                 "EDIT with your tyre's fit")
     suspension = {"hardpoints": Path(hardpoints).name, "axles": axles,
                   "members": MEMBERS_PLACEHOLDER}
     fronts = [c for c in table.corners() if table.axle(c) == "front"]

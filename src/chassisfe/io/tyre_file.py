@@ -1,8 +1,10 @@
-"""``tyres:`` of vehicle.yaml: a Magic Formula coefficient set (Pacejka MF 6.1 names, as in a
-.tir file; docs/tyres-and-masses.md) read into a :class:`~chassisfe.model.tyre.MagicFormulaTyre`.
+"""``tyres:`` of vehicle.yaml: the slip tyre's law (``model/tyre_law.py``), by default a Magic
+Formula coefficient set (Pacejka MF 6.1 names, as in a .tir file; docs/tyres-and-masses.md)
+read into a :class:`~chassisfe.model.tyre.MagicFormulaTyre`.
 
 The file (YAML, SI: N, m)::
 
+    model: magic-formula      # a name of model/tyre_law.TYRE_LAWS (optional, the default)
     name: 205/60R15 91V at an FSAE corner load
     source: H. B. Pacejka, Tire and Vehicle Dynamics, Table A3.1
     FNOMIN: 4000              # nominal load F_z0 (N)
@@ -11,7 +13,8 @@ The file (YAML, SI: N, m)::
     scaling: {LFZO: 0.15}     # L* factors, absent ones are 1
     coefficients: {PCX1: 1.685, ...}   # absent ones are 0 (PKY4: 2)
 
-Every error is one line naming the file, the line and the field.
+Another ``model:`` hands the file's other keys to that law's ``from_mapping``. Every error is
+one line naming the file, the line and the field.
 """
 
 from __future__ import annotations
@@ -20,9 +23,11 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..model.tyre import COEFFICIENTS, SCALING, MagicFormulaTyre
+from ..model.tyre_law import DEFAULT_LAW, TYRE_LAWS, TyreLaw
 from .yaml_doc import YamlDoc, number, read_input
 
-KEYS = ("name", "source", "FNOMIN", "UNLOADED_RADIUS", "symmetric", "scaling", "coefficients")
+KEYS = ("model", "name", "source", "FNOMIN", "UNLOADED_RADIUS", "symmetric", "scaling",
+        "coefficients")
 
 
 def _number(doc: YamlDoc, value, path: tuple) -> float:
@@ -42,11 +47,17 @@ def _table(doc: YamlDoc, value, path: tuple, known) -> dict[str, float]:
     return out
 
 
-def parse_tyre(text: str, file: str = "tyres.yaml") -> MagicFormulaTyre:
+def parse_tyre(text: str, file: str = "tyres.yaml") -> TyreLaw:
     doc = YamlDoc(text, file)
     data = doc.data
     if not isinstance(data, dict):
         raise doc.error((), "expected a mapping at the top level", line=1)
+    model = data.get("model", DEFAULT_LAW)
+    if model not in TYRE_LAWS:
+        raise doc.error(("model",), f"unknown tyre model {model!r} (known: "
+                                    f"{', '.join(TYRE_LAWS)})")
+    if model != DEFAULT_LAW:
+        return _other_law(doc, TYRE_LAWS[model], data)
     for key in data:
         if key not in KEYS:
             raise doc.error((key,), f"unknown key (known: {', '.join(KEYS)})")
@@ -71,6 +82,17 @@ def parse_tyre(text: str, file: str = "tyres.yaml") -> MagicFormulaTyre:
     return tyre.symmetric() if symmetric else tyre
 
 
-def load_tyre(path: str | Path) -> MagicFormulaTyre:
+def _other_law(doc: YamlDoc, law: type[TyreLaw], data: dict) -> TyreLaw:
+    """A registered law from the file's keys but ``model``, ``name`` and ``source``; its
+    one-line error placed on the file's line of the field it names."""
+    rest = {k: v for k, v in data.items() if k not in ("model", "name", "source")}
+    try:
+        return law.from_mapping(rest, str(data.get("name", Path(doc.file).stem)),
+                                str(data.get("source", doc.file)))
+    except InputError as e:
+        raise doc.error(doc.path_of(e.field), e.detail) from None
+
+
+def load_tyre(path: str | Path) -> TyreLaw:
     path = Path(path)
     return parse_tyre(read_input(path, "tyre file"), str(path))

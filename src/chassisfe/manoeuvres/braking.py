@@ -3,7 +3,7 @@ near rest at a target deceleration, brake torque on all four wheels with a front
 ``bias``.
 
 Phases after the gravity settle (``manoeuvres/on_wheels.py``): **release**, the **switch** to the
-Magic Formula tyres and the **ramp** to ``speed`` driven by the rear-wheel speed controller
+slip tyres (the tyre law) and the **ramp** to ``speed`` driven by the rear-wheel speed controller
 (``tyre_force.SpeedDrive``), the **hold** at speed, then **braking**: the engine is declutched
 (the rear drive off) and the brakes (``drivers.add_brakes``: a torque about each wheel's spin
 axis on the wheel, reacted on its upright) follow the target speed, whose deceleration rises
@@ -33,7 +33,7 @@ from .on_wheels import (ROLLING, acceleration_variables, axle_loads, chassis_acc
                         contact_variables, prepare_wheels, static_axles, straight_phases)
 from .runner import Event, Phase, RunRecord, Variable, peak_pickup_loads
 from .simulate import check_positive
-from .straight_line import StraightLine, check_fraction
+from .straight_line import SPEED_REACHED, StraightLine, check_fraction
 from .tyres.force import SpeedController, SpeedDrive
 from .wheel_turn import wheel_events
 
@@ -127,7 +127,7 @@ class BrakingOptions(Brakes, StraightLine):
 
     def limits(self, record: RunRecord) -> dict:
         """Per axle at the quasi-static loads of the target deceleration: the brake force
-        asked (bias share of m a), the tyres' peak force (Magic Formula at the load, pure
+        asked (bias share of m a), the tyres' peak force (the tyre law at the load, pure
         longitudinal slip) and its slip ratio."""
         axles = record.extra["axles"]
         loads = axle_loads(axles, -self.decel)
@@ -151,6 +151,13 @@ class BrakingOptions(Brakes, StraightLine):
         ds = record.dataset
         out = wheel_events(ds, self.ramp_start, None, 0.0, self.brake_start)
         out.extend(lock_events(ds, self.brake_start, self.lock_slip))
+        out.extend(self.approach_events(record))
+        decel = self.steady_deceleration(ds)
+        if decel < SPEED_REACHED * self.decel:
+            out.append(Event("deceleration_not_reached", self.brake_start, "car",
+                             f"steady deceleration {decel / G:.3f} g, "
+                             f"{1 - decel / self.decel:.0%} short of the target "
+                             f"{self.decel / G:.3f} g"))
         for a, v in self.limits(record).items():
             if v["asked_n"] > v["available_n"]:
                 out.append(Event("friction_limit", self.brake_start, a,
@@ -170,6 +177,14 @@ class BrakingOptions(Brakes, StraightLine):
                 "tyre": self.resolved_tyre().name,
                 "tyre_forces": "SAE contact axes: x heading, y right, z down; road on tyre"}
 
+    def steady_deceleration(self, ds) -> float:
+        """The chassis's mean deceleration over the steady window (m/s^2; NaN before it)."""
+        if not ds.sizes["time"]:
+            return math.nan
+        m = chassis_acceleration(ds)
+        w = self.steady_window(m["time"])
+        return float(-m["ax"][w].mean()) if w.any() else math.nan
+
     def summary(self, record: RunRecord) -> dict:
         """The measured steady deceleration against the target, the wheel loads (steady
         braking and at the end of the hold) with the load transfer against m a h / l, slip
@@ -180,15 +195,13 @@ class BrakingOptions(Brakes, StraightLine):
                "axle_limits": self.limits(record)}
         if not ds.sizes["time"]:
             return out
-        m = chassis_acceleration(ds)
-        w = self.steady_window(m["time"])
         t = ds["time"].values
         i_hold = max(int(np.searchsorted(t, self.hold_end - 1e-9)) - 1, 0)
         wf = self.steady_window(t)
         axles = record.extra["axles"]
         front = list(axles["corners"]["front"])
         fz = ds["tyre_fz"]
-        decel = float(-m["ax"][w].mean()) if w.any() else math.nan
+        decel = self.steady_deceleration(ds)
         steady_fz = {str(c): float(fz.sel(corner=c).values[wf].mean()) if wf.any() else
                      math.nan for c in ds["corner"].values}
         hold_fz = {str(c): float(fz.sel(corner=c).values[i_hold]) for c in ds["corner"].values}

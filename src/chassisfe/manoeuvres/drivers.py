@@ -12,7 +12,7 @@ frame (engine and differential, as ``tyre_force.add_rear_drive``); the steering 
   on the speed error against the target speed ramp), split by the front share ``bias`` between
   the axles and equally left and right.
 - :class:`SlipRatioDrive`: the rear drive torque that holds the rear tyres' mean slip ratio at
-  a target (the Magic Formula's peak): T = r sum F_x(F_z, kappa*) + K_p e + K_i int e, the
+  a target (the tyre law's peak): T = r sum F_x(F_z, kappa*) + K_p e + K_i int e, the
   feed-forward the tyres' force at the target slip at their current loads, e = kappa* - kappa,
   limited to ``max_torque`` (the engine).
 - :class:`YawRateSteering`: rack travel = the feed-forward travel (Eq. 6.4 through the steering
@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.tyre import MagicFormulaTyre, magic_formula
+from ..model.tyre_law import TyreLaw
 from .tyres.force import SpeedDrive, _state, contact_forces
 from ..mbd.vehicle import VehicleMBD
 from .tyres.wheels import Wheel
@@ -64,14 +64,14 @@ def add_brakes(vm: VehicleMBD, wheels: dict[str, Wheel], drive: SpeedDrive, bias
     return share
 
 
-def peak_slip_ratio(tyre: MagicFormulaTyre, fz: float) -> tuple[float, float]:
+def peak_slip_ratio(tyre: TyreLaw, fz: float) -> tuple[float, float]:
     """The slip ratio of the largest pure longitudinal force at load ``fz`` (N) and that force
-    (N): the Magic Formula scanned on a fine grid of kappa in (0, 1], refined once."""
+    (N): the law scanned on a fine grid of kappa in (0, 1], refined once."""
     k = np.linspace(1e-4, 1.0, 2001)
-    f = magic_formula(tyre, fz, k, 0.0).fx
+    f = tyre.forces(fz, k, 0.0).fx
     i = int(np.argmax(f))
     k = np.linspace(k[max(i - 1, 0)], k[min(i + 1, len(k) - 1)], 2001)
-    f = magic_formula(tyre, fz, k, 0.0).fx
+    f = tyre.forces(fz, k, 0.0).fx
     i = int(np.argmax(f))
     return float(k[i]), float(f[i])
 
@@ -114,7 +114,7 @@ class SlipRatioDrive:
             e = self.kappa - float(kappa.mean())
             if self.t_last is not None:
                 self.integral += kp * self.e_last * (t - self.t_last) / self.integral_time
-            ff = self.radius * float(np.sum(magic_formula(self.tyre, fz, self.kappa, 0.0).fx))
+            ff = self.radius * float(np.sum(self.tyre.forces(fz, self.kappa, 0.0).fx))
             value = ff + kp * e + self.integral
             if value > self.max_torque or value < 0:
                 self.integral -= (kp * self.e_last * (t - self.t_last) / self.integral_time

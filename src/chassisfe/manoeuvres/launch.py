@@ -5,7 +5,7 @@ Phases after the gravity settle as every manoeuvre on the slip tyre (``manoeuvre
 release, switch, a ramp to a low ``speed`` by the rear-wheel speed controller and a hold, then
 the **launch** for ``launch_time`` s: the speed controller hands over to the traction
 controller (``drivers.SlipRatioDrive``), whose rear drive torque (reacted on the chassis: the
-engine and differential) holds the rear tyres' mean slip ratio at the Magic Formula's peak at
+engine and differential) holds the rear tyres' mean slip ratio at the tyre law's peak at
 their static load (``drivers.peak_slip_ratio``). The drive force arises at the rear contact
 patches and reaches the chassis through uprights, arms and pickups.
 
@@ -26,7 +26,6 @@ from typing import ClassVar
 import numpy as np
 
 from ..mbd.vehicle import VehicleMBD
-from ..model.tyre import magic_formula
 from ..units import STANDARD_GRAVITY as G
 from .connector_turn import turn_variables
 from .drivers import SlipRatioDrive, peak_slip_ratio
@@ -49,13 +48,13 @@ def traction_limit(tyre, axles: dict, wheels: dict, kappa: float) -> dict:
     a = 0.0
     for _ in range(50):
         fz = axle_loads(axles, a)["rear"] / len(rear)
-        fx = len(rear) * float(magic_formula(tyre, fz, kappa, 0.0).fx)
+        fx = len(rear) * float(tyre.forces(fz, kappa, 0.0).fx)
         a_new = fx / (m + spin)
         if abs(a_new - a) < 1e-9:
             break
         a = a_new
     fz0 = axles["load"]["rear"] / len(rear)
-    mu = float(magic_formula(tyre, fz0, 0.0, 0.0).mu_x)
+    mu = float(tyre.forces(fz0, 0.0, 0.0).mu_x)
     return {"acceleration_m_per_s2": a, "rear_load_n": axle_loads(axles, a)["rear"],
             "mu_x_static": mu, "rear_share": axles["load"]["rear"] / (m * G),
             "mu_x_g_rear_share_m_per_s2": mu * axles["load"]["rear"] / m}
@@ -125,7 +124,8 @@ class LaunchOptions(StraightLine):
 
     def events(self, vm: VehicleMBD, record: RunRecord) -> list[Event]:
         ds = record.dataset
-        out = [e for e in wheel_events(ds, self.ramp_start, None, 0.0, self.launch_start)]
+        out = wheel_events(ds, self.ramp_start, None, 0.0, self.launch_start)
+        out.extend(self.approach_events(record))
         sat = record.extra["traction"].saturated
         if sat:
             out.append(Event("torque_limit", sat[0], "rear",

@@ -1,7 +1,7 @@
 """The skidpad and braking in a turn on the slip tyre (issue 14, critical manoeuvres).
 
 **Skidpad** (:class:`SkidpadOptions`): the steady turn on the FSAE skidpad's centre-line radius
-(9.125 m) at a speed near the tyres' limit, v = sqrt(f mu_y g R) with mu_y the Magic Formula's
+(9.125 m) at a speed near the tyres' limit, v = sqrt(f mu_y g R) with mu_y the tyre law's
 peak lateral friction at the settled car's mean static wheel load and f (``margin``) below 1,
 or a given ``speed``. Phases after the gravity settle as every manoeuvre on the slip tyre
 (``manoeuvres/on_wheels.py``: release, switch, speed ramp by the rear-wheel speed controller, hold),
@@ -27,7 +27,6 @@ import numpy as np
 
 from ..errors import InputError
 from ..mbd.vehicle import VehicleMBD
-from ..model.tyre import magic_formula
 from ..model.vehicle import Vehicle
 from ..units import STANDARD_GRAVITY as G
 from .braking import Brakes, add_braking, brake_variables, lock_events
@@ -125,9 +124,9 @@ class SkidpadOptions(StraightLine):
             t <= self.turn_end - 0.02)
 
     def limit_speed(self, record: RunRecord) -> dict:
-        """mu_y at the mean static wheel load (Magic Formula) and v = sqrt(f mu_y g R)."""
+        """mu_y at the mean static wheel load (the tyre law) and v = sqrt(f mu_y g R)."""
         loads = np.array(list(record.settle.vertical_load().values()))
-        mu = float(magic_formula(self.resolved_tyre().tyre, loads.mean(), 0.0, 0.0).mu_y)
+        mu = float(self.resolved_tyre().tyre.forces(loads.mean(), 0.0, 0.0).mu_y)
         a = self.margin * mu * G
         return {"mu_y_static": mu, "mean_static_load_n": float(loads.mean()),
                 "target_lateral_acceleration_m_per_s2": a,
@@ -166,6 +165,7 @@ class SkidpadOptions(StraightLine):
     def events(self, vm: VehicleMBD, record: RunRecord) -> list[Event]:
         ds = record.dataset
         out = wheel_events(ds, self.ramp_start, None, 0.0, self.turn_start)
+        out.extend(self.approach_events(record))
         m = chassis_acceleration(ds)
         w = self.steady_window(m["time"])
         if w.any():
@@ -284,12 +284,12 @@ class BrakingInTurnOptions(Brakes, SkidpadOptions):
         out = super().variables(vm, record)
         out.update(brake_variables(vm, record, self, record.recorder.times()))
         fz = np.maximum(out["tyre_fz"].values, 1e-9)
-        f = magic_formula(self.resolved_tyre().tyre, fz, 0.0, 0.0)
+        f = self.resolved_tyre().tyre.forces(fz, 0.0, 0.0)
         use = np.hypot(out["tyre_fx"].values / (f.mu_x * fz),
                        out["tyre_fy"].values / (f.mu_y * fz))
         out["combined_slip_use"] = Variable(("time", "corner"), np.where(
             out["tyre_fz"].values > 0, use, 0.0), "1", "sqrt((F_x / mu_x F_z)^2 + (F_y / "
-            "mu_y F_z)^2), mu the Magic Formula's peaks at the load: 1 on the friction "
+            "mu_y F_z)^2), mu the tyre law's peaks at the load: 1 on the friction "
             "ellipse")
         return out
 

@@ -2,7 +2,7 @@
 skidpad and braking in a turn): the spec's common fields and their one set of defaults.
 
 The approach is the same for all: the gravity settle, the release (``release_time``), the
-switch to the slip tyres (the vehicle's Magic Formula set, ``tyres:`` in vehicle.yaml; its
+switch to the slip tyres (the vehicle's tyre law, ``tyres:`` in vehicle.yaml; its
 low-speed regularisation ``v_low``, m/s) and a speed ramp to ``speed`` (m/s) over
 ``ramp_time`` (s, steps of ``ramp_step``) by the rear-wheel speed controller, then
 ``hold_time`` (s) at speed (``manoeuvres/on_wheels.py``). SI inside. A spec is resolved on
@@ -18,7 +18,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..model.vehicle import Vehicle
-from .contract import SolverSettings
+from ..units import STANDARD_GRAVITY as G
+from .contract import Event, SolverSettings
 from .on_wheels import WHEEL_NEWTON
 from .settle import RELEASE_TIME
 from .simulate import ManoeuvreOptions, check_positive
@@ -27,6 +28,9 @@ from .tyres.models import SlipTyre
 #: the metadata of a field :meth:`StraightLine.resolve` fills in from the vehicle: not settable
 #: from the command line (``manoeuvres/registry.ManoeuvreSpec.fields``)
 RESOLVED = {"resolved": True}
+#: the approach's speed at the end of the hold below this share of its target is an event
+#: (``speed_not_reached``): what follows runs at another speed than the one asked for
+SPEED_REACHED = 0.95
 
 
 @dataclass(frozen=True)
@@ -98,6 +102,27 @@ class StraightLine(ManoeuvreOptions):
     def target_accel(self, t: float) -> float:
         inside = self.ramp_start < t < self.ramp_start + self.ramp_time
         return self.cruise() / self.ramp_time if inside else 0.0
+
+    def approach_events(self, record) -> list[Event]:
+        """``speed_not_reached``: the chassis below :data:`SPEED_REACHED` of the cruise speed
+        at the end of the hold, with the driven (rear) wheels' slip ratio there; nothing if
+        the run ended before (its own event says why)."""
+        ds = record.dataset
+        t = ds["time"].values
+        if not len(t) or t[-1] < self.hold_end - 1e-9:
+            return []
+        v, target = self.straight_speed(ds), self.cruise()
+        if v >= SPEED_REACHED * target:
+            return []
+        i = max(int(np.searchsorted(t, self.hold_end - 1e-9)) - 1, 0)
+        rear = record.extra.get("axles", {}).get("corners", {}).get("rear", ())
+        slip = (max(float(ds["slip_ratio"].sel(corner=c).values[i]) for c in rear)
+                if rear and "slip_ratio" in ds else float("nan"))
+        return [Event("speed_not_reached", self.hold_end, "car",
+                      f"{v:.2f} m/s at the end of the hold, {1 - v / target:.0%} short of "
+                      f"{target:.2f} m/s (rear slip ratio {slip:.2f}): the ramp asks "
+                      f"{target / self.ramp_time / G:.2f} g of the rear tyres; give a longer "
+                      "--ramp (ramp_time)")]
 
     def straight_speed(self, ds) -> float:
         """Chassis speed at the end of the hold (m/s)."""

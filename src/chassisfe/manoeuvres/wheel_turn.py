@@ -51,7 +51,6 @@ import xarray as xr
 
 from typing import Literal
 
-from ..model.tyre import magic_formula
 from ..units import STANDARD_GRAVITY
 from .drivers import SteeringGains, YawRateSteering
 from .runner import Event, Phase, RunRecord, SolverSettings, Variable
@@ -65,7 +64,7 @@ from ..mbd.vehicle import VehicleMBD
 G = STANDARD_GRAVITY
 Steering = Literal["fixed", "yaw-rate"]
 STEERING = ("fixed", "yaw-rate")
-#: friction use of the Magic Formula tyre counted as its limit (of its peaks at the load)
+#: friction use of the slip tyre counted as its limit (of its peaks at the load)
 MF_LIMIT = 0.98
 #: the turn's: a new Jacobian when an iteration contracts by less than 4x or after 4, and a
 #: Newton tolerance of 1e-5 instead of 1e-6: the quick slip turn of benchmarks/turn_speed.py
@@ -222,7 +221,7 @@ class WheelTurn:
         out["limit_use"] = Variable(("time", "corner"), self.limit_use(
             out["tyre_fx"].values, out["tyre_fy"].values, out["tyre_fz"].values), "1",
             "friction use against the limit: |F_xy| / (mu F_z) (rolling tyre); sqrt((F_x / "
-            "mu_x F_z)^2 + (F_y / mu_y F_z)^2) with the Magic Formula's peaks (slip tyre)")
+            "mu_x F_z)^2 + (F_y / mu_y F_z)^2) with the tyre law's peaks (slip tyre)")
         return out
 
     def limit_use(self, fx, fy, fz) -> np.ndarray:
@@ -231,7 +230,7 @@ class WheelTurn:
         z = np.maximum(fz, 1e-9)
         if self.tyre.friction is not None or getattr(self.tyre, "tyre", None) is None:
             return np.where(on, np.hypot(fx, fy) / ((self.tyre.friction or 1.0) * z), 0.0)
-        f = magic_formula(self.tyre.tyre, z, 0.0, 0.0)
+        f = self.tyre.tyre.forces(z, 0.0, 0.0)
         return np.where(on, np.hypot(fx / (f.mu_x * z), fy / (f.mu_y * z)), 0.0)
 
     @property
@@ -251,12 +250,12 @@ class WheelTurn:
         ds = record.dataset
         out = wheel_events(ds, self.ramp_start, self.tyre.friction, self.lateral_acceleration,
                            self.turn_start)
-        if self.tyre.friction is None and "limit_use" in ds:       # the Magic Formula's peak
+        if self.tyre.friction is None and "limit_use" in ds:       # the tyre law's peak
             for row in saturation(ds, ds["limit_use"].values, self.ramp_start,
                                   self.phase_spans(), self.limit):
                 out.append(Event("sliding", row["first_s"], row["tyre"],
                                  f"friction use {row['friction_use_at_first']:.3f} of the "
-                                 "Magic Formula's peak at its load: the tyre is at its limit"))
+                                 "tyre law's peak at its load: the tyre is at its limit"))
         return out
 
     def steady_window(self, ds: xr.Dataset) -> np.ndarray:

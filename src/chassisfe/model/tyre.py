@@ -116,6 +116,15 @@ class MagicFormulaTyre:
     def lam(self, key: str) -> float:
         return self._values[key]
 
+    def forces(self, fz, kappa, alpha, gamma=0.0) -> "TyreForces":
+        """:func:`magic_formula` of this set (the ``TyreLaw`` contract, model/tyre_law.py)."""
+        return magic_formula(self, fz, kappa, alpha, gamma)
+
+    def wheel_forces(self, fz: float, kappa: float, alpha: float,
+                     gamma: float = 0.0) -> tuple[float, float, float]:
+        """:func:`magic_formula_wheel` of this set (one wheel's floats)."""
+        return magic_formula_wheel(self, fz, kappa, alpha, gamma)
+
     def scaled(self, **factors: float) -> "MagicFormulaTyre":
         """The same tyre with scaling factors changed, e.g. ``scaled(LMUY=1.4, LKY=1.8)``."""
         return replace(self, scaling={**self.scaling, **factors})
@@ -346,28 +355,6 @@ def magic_formula(tyre: MagicFormulaTyre, fz, kappa, alpha, gamma=0.0) -> TyreFo
     return TyreForces(fx=iso["fx"], fy=-iso["fy"], mz=-iso["mz"], fx0=iso["fx0"],
                       fy0=-iso["fy0"], mu_x=np.abs(iso["mux"]), mu_y=np.abs(iso["muy"]),
                       longitudinal_stiffness=iso["kx"], cornering_stiffness=-iso["ky"])
-
-
-def lateral_slip(tyre: MagicFormulaTyre, fz, fy, gamma=0.0, limit: float = 0.35):
-    """The slip angle (rad, SAE) at which the tyre gives the side force ``fy`` (N, SAE) at
-    load ``fz`` and inclination ``gamma`` in pure side slip (kappa = 0), and its aligning
-    moment M_z there (N m): the inverse of the Magic Formula's F_y on its rising branch
-    (between its two peaks in |alpha| <= ``limit``), clipped at the peak when ``fy`` is beyond
-    it; arrays broadcast together (one per wheel). Returns (alpha, mz, saturated)."""
-    fz, fy, gamma = np.broadcast_arrays(*(np.asarray(a, float) for a in (fz, fy, gamma)))
-    grid = np.linspace(-limit, limit, 1401)
-    alpha = np.zeros(fz.shape)
-    saturated = np.zeros(fz.shape, bool)
-    for i in np.ndindex(fz.shape):
-        curve = magic_formula(tyre, np.full_like(grid, fz[i]), 0.0, grid, gamma[i]).fy
-        lo, hi = sorted((int(np.argmin(curve)), int(np.argmax(curve))))
-        branch, angles = curve[lo:hi + 1], grid[lo:hi + 1]
-        if branch[0] > branch[-1]:                  # F_y falls with alpha (SAE: it does)
-            branch, angles = branch[::-1], angles[::-1]
-        saturated[i] = not branch[0] <= fy[i] <= branch[-1]
-        alpha[i] = np.interp(fy[i], branch, angles)
-    mz = np.where(fz > 0, magic_formula(tyre, fz, 0.0, alpha, gamma).mz, 0.0)
-    return alpha, mz, saturated
 
 
 # kinematic slip -----------------------------------------------------------------------------

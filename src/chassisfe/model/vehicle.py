@@ -14,7 +14,7 @@ from .sections import BeamSection
 from .occupants import Occupants
 from .panels import PanelSpec
 from .suspension import Suspension
-from .tyre import MagicFormulaTyre
+from .tyre_law import TyreLaw
 
 
 @dataclass(frozen=True)
@@ -98,7 +98,7 @@ class Vehicle:
     """The sandwich panels of the current variant (none for base and rigid)."""
     occupants: Occupants = field(default_factory=Occupants)
     """The driver and the engine (thesis 7.2.2), empty if ``vehicle.yaml`` names none."""
-    tyre: MagicFormulaTyre | None = None
+    tyre: TyreLaw | None = None
     """The slip tyre's Magic Formula set (``tyres:``), None if the vehicle names none."""
     source: str = ""
     """What the vehicle was read from when it is not a folder's vehicle.yaml (a bare frame's

@@ -62,7 +62,8 @@ from ...fe.inertia_relief import inertia_relief
 from ...fe.reactions import multipliers
 from ...fe.mesh import MeshOptions
 from ...model.loadcases import GRAVITY_SAE, STANDARD_STATES, AccelerationState, LoadCase
-from ...model.tyre import contact_axes, lateral_slip
+from ...model.tyre import contact_axes
+from ...model.tyre_law import lateral_slip
 from ...model.vehicle import Vehicle
 
 log = logging.getLogger(__name__)

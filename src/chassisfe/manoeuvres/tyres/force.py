@@ -4,8 +4,9 @@ Each wheel (``manoeuvres/tyres/wheels.py``) carries the whole tyre as one load: 
 from the
 disc's penetration into the ground on the tyre's radial rate (as the rolling disc; computed here
 because exudyn's disc output is not current inside a load function) and the horizontal forces of
-the Pacejka Magic Formula (``model/tyre.py``: Pacejka, *Tire and Vehicle Dynamics*, 3rd ed.,
-Sec. 4.3.2, combined slip) from the wheel's state: contact axes from the spin axis and the road
+the vehicle's tyre law (``model/tyre_law.TyreLaw``; the Pacejka Magic Formula of ``model/tyre.py``,
+*Tire and Vehicle Dynamics*, 3rd ed., Sec. 4.3.2, combined slip, unless its file names another)
+from the wheel's state: contact axes from the spin axis and the road
 normal, slip ratio and slip angle from the wheel-centre velocity and the spin (``slip_quantities``,
 regularised below ``v_low``), inclination from the axis. They act at the contact point: an
 exudyn force and torque load on the wheel centre, F = F_x x + F_y y and M = (p - c) x F + M_z z.
@@ -15,8 +16,9 @@ wheel of 0.2 kg m^2) makes the Newton iteration diverge.
 
 The four tyres are evaluated together, once per system state (:class:`SlipTyres`): every
 Newton residual calls the eight loads (force and torque per wheel) in the same state, and one
-vectorised Magic Formula over the wheels costs what one wheel costs (numpy's per-call overhead
-dominates arrays of four); the state is recognised by the system's coordinates and velocities.
+wheel's law on floats (``TyreLaw.wheel_forces``) costs a tenth of one vectorised evaluation
+(numpy's per-call overhead dominates arrays of four); the state is recognised by the system's
+coordinates and velocities.
 
 The **speed controller** stands in for the engine and an open differential: a drive torque
 T = T_ff + K_p (v_target - v) + K_i integral(v_target - v) dt, split equally between the rear
@@ -33,8 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...model.tyre import (MagicFormulaTyre, contact_axes, magic_formula, magic_formula_wheel,
-                           rolling_speed, slip_quantities)
+from ...model.tyre import contact_axes, rolling_speed, slip_quantities
+from ...model.tyre_law import TyreLaw
 from ...mbd.vehicle import VehicleMBD
 from .wheels import Wheel
 
@@ -64,7 +66,7 @@ def _state(mbs, node):
 @dataclass
 class ContactState:
     """One tyre's contact, arrays over samples: ``force``/``moment`` on the wheel centre
-    (global), the load ``fz``, the Magic Formula's ``fx``, ``fy`` (SAE contact axes), the slips
+    (global), the load ``fz``, the law's ``fx``, ``fy`` (SAE contact axes), the slips
     and the contact ``point``."""
 
     force: np.ndarray
@@ -103,7 +105,7 @@ class WheelSet:
                      for k in ("radius", "ground_z", "stiffness", "damping")))
 
 
-def contact_forces(tyre: MagicFormulaTyre, wheel: Wheel | WheelSet, c, v, R, om,
+def contact_forces(tyre: TyreLaw, wheel: Wheel | WheelSet, c, v, R, om,
                    v_low: float = 1.0) -> ContactState:
     """The slip tyre's forces from wheel-centre positions ``c``, velocities ``v``, rotation
     matrices ``R`` (local z the spin axis) and angular velocities ``om`` (arrays (..., 3));
@@ -111,8 +113,8 @@ def contact_forces(tyre: MagicFormulaTyre, wheel: Wheel | WheelSet, c, v, R, om,
 
     Vertical: the lowest point of the disc of radius r in the wheel plane, p = c + r d, pushed
     into the flat ground by pen = p_z - z_ground, F_z = max(k pen + c_d pen', 0) with the tyre's
-    radial rate and damping (pen' the vertical velocity of p). Horizontal: ``magic_formula`` at
-    F_z with ``slip_quantities`` of the wheel centre."""
+    radial rate and damping (pen' the vertical velocity of p). Horizontal: the tyre's law
+    (``TyreLaw.forces``) at F_z with ``slip_quantities`` of the wheel centre."""
     c, v, om = (np.atleast_2d(np.asarray(a, float)) for a in (c, v, om))
     R = np.asarray(R, float).reshape(-1, 3, 3)
     radius = np.reshape(np.asarray(wheel.radius, float), (-1, 1))
@@ -126,7 +128,7 @@ def contact_forces(tyre: MagicFormulaTyre, wheel: Wheel | WheelSet, c, v, R, om,
     fz = np.where(pen > 0, np.maximum(np.asarray(wheel.stiffness, float) * pen
                                       + np.asarray(wheel.damping, float) * rate, 0.0), 0.0)
     s = slip_quantities(v, rolling_speed(om, axis), radius[:, 0], x, y, gamma, v_low)
-    f = magic_formula(tyre, fz, s.kappa, s.alpha, s.gamma)
+    f = tyre.forces(fz, s.kappa, s.alpha, s.gamma)
     on = fz > 0
     fx, fy = np.where(on, f.fx, 0.0), np.where(on, f.fy, 0.0)
     F = fx[:, None] * x + fy[:, None] * y - fz[:, None] * DOWN[None]
@@ -135,11 +137,11 @@ def contact_forces(tyre: MagicFormulaTyre, wheel: Wheel | WheelSet, c, v, R, om,
     return ContactState(F, M, fz, fx, fy, s.kappa, s.alpha, p, x)
 
 
-def wheel_contact(tyre: MagicFormulaTyre, radius: float, ground_z: float, stiffness: float,
+def wheel_contact(tyre: TyreLaw, radius: float, ground_z: float, stiffness: float,
                   damping: float, c, v, R, om, v_low: float = 1.0):
     """:func:`contact_forces` of one wheel in one state, on Python floats (``c``, ``v``,
     ``om`` 3 floats, ``R`` the 9 of the rotation matrix row by row): the same geometry, slips
-    and :func:`~chassisfe.model.tyre.magic_formula_wheel`, without numpy's per-call overhead
+    and the law's ``wheel_forces``, without numpy's per-call overhead
     (a tenth of the time on four wheels; tests/test_slip_tyre_loads.py checks both agree to
     round-off). Returns the force and the moment on the wheel centre (global, 3 floats)."""
     ax, ay, az = R[2], R[5], R[8]                          # spin axis: local z
@@ -163,7 +165,7 @@ def wheel_contact(tyre: MagicFormulaTyre, radius: float, ground_z: float, stiffn
         omega = -(om[0] * ux + om[1] * uy + om[2] * uz)
         vx, vy = v[0] * hx + v[1] * hy, v[0] * yx + v[1] * yy
         speed = math.sqrt(vx * vx + v_low * v_low)
-        fx, fy, mz = magic_formula_wheel(tyre, fz, (radius * omega - vx) / speed,
+        fx, fy, mz = tyre.wheel_forces(fz, (radius * omega - vx) / speed,
                                          math.atan2(vy, speed), gamma)
     else:
         fx = fy = mz = 0.0
@@ -177,7 +179,7 @@ class SlipTyres:
     system state, each wheel's force and torque load reading its row; zero until
     ``active``."""
 
-    def __init__(self, tyre: MagicFormulaTyre, wheels: dict[str, Wheel], v_low: float = 1.0):
+    def __init__(self, tyre: TyreLaw, wheels: dict[str, Wheel], v_low: float = 1.0):
         self.tyre, self.v_low = tyre, v_low
         self.corners = tuple(wheels)
         self.nodes = [w.node for w in wheels.values()]
@@ -222,9 +224,9 @@ class SlipTyres:
         return np.array(F), np.array(M)
 
 
-def add_slip_tyres(vm: VehicleMBD, wheels: dict[str, Wheel], tyre: MagicFormulaTyre,
+def add_slip_tyres(vm: VehicleMBD, wheels: dict[str, Wheel], tyre: TyreLaw,
                    v_low: float = 1.0) -> SlipTyres:
-    """A Magic Formula force and torque load on every wheel (zero until the tyres are on)."""
+    """The tyre law's force and torque load on every wheel (zero until the tyres are on)."""
     import exudyn.itemInterface as eii
 
     tyres = SlipTyres(tyre, wheels, v_low)

@@ -16,9 +16,10 @@ defaults.
   wheels.
 - ``rolling`` (6.2.2): spinning wheels on exudyn's penalty rolling discs with Coulomb friction
   ``mu``; the front wheels' spin is driven (``manoeuvres/wheel_turn.py``).
-- ``slip`` (7.2.1): spinning wheels carrying the Pacejka Magic Formula
-  (``manoeuvres/tyres/force.py``, the coefficient set a vehicle input, ``tyres:`` in
-  vehicle.yaml); a rear-wheel speed controller drives, the path follows from the tyre forces.
+- ``slip`` (7.2.1): spinning wheels carrying a slip-based tyre law
+  (``manoeuvres/tyres/force.py``; the law a vehicle input, ``tyres:`` in vehicle.yaml: the
+  Pacejka Magic Formula, or any law of ``model/tyre_law.TYRE_LAWS``); a rear-wheel speed
+  controller drives, the path follows from the tyre forces.
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ from typing import ClassVar, Protocol, Self
 import numpy as np
 
 from ...errors import InputError
-from ...model.tyre import MagicFormulaTyre, rolling_speed
+from ...model.tyre import rolling_speed
+from ...model.tyre_law import TyreLaw
 from ..runner import RunRecord, SolverSettings
 from .force import (SpeedController, SpeedDrive, add_rear_drive, add_slip_tyres, contact_forces,
                     couple_drive_to_chassis)
@@ -148,7 +150,8 @@ class RollingTyre:
 
 @dataclass(frozen=True)
 class SlipTyre:
-    """The Magic Formula ``tyre`` on every wheel (discs off, ``mu`` 0), driven by the rear
+    """The vehicle's tyre law ``tyre`` (``model/tyre_law.TyreLaw``, the Magic Formula unless its
+    file names another) on every wheel (discs off, ``mu`` 0), driven by the rear
     wheels' speed ``controller``; ``v_low`` (m/s) regularises the slips near rest (0.5 did
     not converge from rest at 10 ms steps; at 11 m/s, 1.0 changes the slips by 0.4 %)."""
 
@@ -159,7 +162,7 @@ class SlipTyre:
     # tyre a stiff damper a 20 ms step cannot take
     defaults: ClassVar[TurnDefaults] = TurnDefaults(steer_time=1.0, angle_deg=60.0,
                                                     turn_step=0.01, ramp_step=0.01)
-    tyre: MagicFormulaTyre
+    tyre: TyreLaw
     controller: SpeedController = SpeedController()
     v_low: float = 1.0
     friction: float | None = None
@@ -167,9 +170,9 @@ class SlipTyre:
 
     @classmethod
     def from_options(cls, options, vehicle) -> "SlipTyre":
-        """The vehicle's Magic Formula set (``tyres:`` in vehicle.yaml)."""
+        """The vehicle's tyre law (``tyres:`` in vehicle.yaml)."""
         if vehicle.tyre is None:
-            raise InputError("the slip tyre needs a Magic Formula parameter set (tyres: "
+            raise InputError("the slip tyre needs a tyre law, e.g. a Magic Formula set (tyres: "
                              "tyres.yaml; docs/tyres-and-masses.md)", file=vehicle.file,
                              field="tyres")
         return cls(vehicle.tyre)
