@@ -2,7 +2,7 @@
 file present in both (cells and values that parse as numbers within |a - b| <= atol +
 rtol max(|a|, |b|), the rest exactly), optionally every NetCDF variable (its largest
 difference against atol + rtol times its largest value); times (keys ``time_s``, ``wall_s``,
-``cpu_s``, ``variants_s``) are skipped. Lists the files only one side has.
+``cpu_s``, ``variants_s``, ``phases_s``) are skipped. Lists the files only one side has.
 
     python benchmarks/compare_outputs.py BEFORE AFTER [--rtol 1e-9] [--atol 0] [--netcdf]
 
@@ -19,7 +19,7 @@ import re
 import sys
 from pathlib import Path
 
-TIME_KEYS = {"time_s", "wall_s", "cpu_s", "variants_s"}
+TIME_KEYS = {"time_s", "wall_s", "cpu_s", "variants_s", "phases_s"}
 NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 
 

@@ -63,9 +63,9 @@ def test_study_and_export_ccx(tmp_path):
     assert [r["variant"] for r in table] == ["base", "rigid"]
     assert (tmp_path / "s" / "report.html").exists()
     summary = json.loads((tmp_path / "s" / "summary.json").read_text())
-    phases = {"load", "chassis", "twist", "free_free_modes", "suspension_modes", "writing",
-              "report", "total"}
+    phases = {"load", "variants", "writing", "report", "total"}
     assert set(summary["wall_s"]) == phases == set(summary["cpu_s"])
+    assert set(summary["phases_s"]["cpu_s"]) == {"chassis", "twist", "free_free_modes"}
     assert summary["wall_s"]["total"] >= summary["wall_s"]["writing"] > 0
     _ok(["export-ccx", BOX, "--out", str(tmp_path / "c")])
     assert "*FREQUENCY" in (tmp_path / "c" / "modal.inp").read_text()

@@ -41,7 +41,8 @@ OUT = "out/deck"                 # the walk-through's output folder, a temporary
 CAR = f"{OUT}/car"               # the folder new writes (examples/pushrod_arb: the example)
 NOT_WRITTEN_BY_NEW = {"README.md", "make_inputs.py"}
 OUTPUTS = {                      # what each command must write
-    "new": ("vehicle.yaml", "suspension.yaml", "design.yaml", "frame.inp", "hardpoints.csv"),
+    "new": ("vehicle.yaml", "suspension.yaml", "design.yaml", "tyres.yaml", "frame.inp",
+            "hardpoints.csv"),
     "check": ("picture.png", "pickups.csv", "roll_stiffness.csv"),
     "study": ("report.html", "variants.csv", "summary.json"),
     "loads": ("loadcases.yaml", "envelope.csv", "summary.json", "report.html"),

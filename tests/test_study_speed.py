@@ -3,6 +3,7 @@ shell matrices cached per block, ``--figures``, and the time by phase and varian
 
 import copy
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,7 @@ from chassisfe.assembly.chassis import build_chassis
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle
 from cli_runner import run_cli
+from paths import ROOT
 
 DATA = Path(__file__).parent / "data"
 BOX = str(DATA / "box_vehicle")
@@ -74,11 +76,14 @@ def test_figures_option_and_the_time_by_phase_and_variant(tmp_path):
     wall = summary["wall_s"]
     assert wall["report"] > 0 and wall["total"] >= sum(v for k, v in wall.items()
                                                        if k != "total") * 0.999
+    phases = summary["phases_s"]
+    assert phases["workers"] == 2                    # the default: two variants side by side
     for phase in ("twist", "free_free_modes"):      # the variants add up to the phase
-        # on CPU time: the nested clocks start microseconds apart, but on a loaded machine
-        # the process can be switched out between them (20 ms measured at load 9)
         assert sum(v["cpu_s"][phase] for v in summary["variants_s"].values()) == \
-            pytest.approx(summary["cpu_s"][phase], rel=0.01, abs=2e-3)
+            pytest.approx(phases["cpu_s"][phase], rel=1e-12)
+    # and the phases to the variants' CPU: all of the workers' CPU is in a phase
+    assert sum(phases["cpu_s"].values()) == pytest.approx(summary["cpu_s"]["variants"],
+                                                          rel=1e-12)
     run_cli(["study", BOX, "--modes", "6", "--figures", "png", "--out", str(tmp_path / "p")])
     assert sorted(p.name for p in (tmp_path / "p").rglob("*.png")) == [
         "twist_distribution_50N.png", "twist_distribution_600N.png"]
@@ -88,3 +93,51 @@ def test_figures_option_and_the_time_by_phase_and_variant(tmp_path):
         p.startswith("modal-rigid/mode_") for p in every) and len(every) > 2
     result = run_cli(["study", BOX, "--figures", "some", "--out", str(tmp_path / "x")], code=2)
     assert "--figures" in result.output
+
+
+def test_the_variants_side_by_side_give_what_one_process_gives(tmp_path):
+    """``--workers 2`` (the default: the variants on forked Dask workers) and ``--workers 1``
+    (in the command's process) write the same numbers, every one."""
+    import subprocess
+    import sys
+
+    for n in (1, 2):
+        run_cli(["study", BOX, "--modes", "6", "--workers", str(n), "--out",
+                 str(tmp_path / str(n))])
+    done = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "compare_outputs.py"),
+                           str(tmp_path / "1"), str(tmp_path / "2"), "--netcdf"],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout[-2000:]
+    numbers = int(re.search(r"compared, (\d+) numbers", done.stdout).group(1))
+    assert numbers > 10000 and " 0 differences" in done.stdout
+
+
+def test_forked_map_keeps_the_order_and_forks():
+    import os
+
+    from chassisfe.analyses.cluster import forked_map
+
+    assert forked_map(_pid_of, [3, 1, 2], 1) == [(3, os.getpid()), (1, os.getpid()),
+                                                  (2, os.getpid())]
+    out = forked_map(_pid_of, [3, 1, 2], 2)
+    assert [x for x, _ in out] == [3, 1, 2]
+    assert os.getpid() not in {pid for _, pid in out}
+
+
+def _pid_of(x):
+    import os
+
+    return x, os.getpid()
+
+
+def test_a_shell_block_pickles_without_its_pyfe3d_elements():
+    """A study variant comes back from its worker pickled: the shell block drops pyfe3d's
+    elements and makes them again, to the same matrices."""
+    import pickle
+
+    vehicle = load_vehicle(EXAMPLE).with_variant("semimonocoque")
+    shell = next(b for b in build_chassis(vehicle, MeshOptions(order=1)).model.blocks
+                 if hasattr(b, "prop"))
+    back = pickle.loads(pickle.dumps(shell))
+    for a, b in zip(shell.stiffness_coo(), back.stiffness_coo()):
+        assert np.array_equal(a, b)

@@ -85,6 +85,26 @@ def local_cluster(workers: int):
     return cluster
 
 
+def forked_map(fn, items: list, workers: int) -> list:
+    """``[fn(x) for x in items]`` on Dask's multiprocessing scheduler: up to ``workers``
+    processes forked from this one, in the order given. For a small batch of short tasks
+    (the study's variants, seconds each): a forked worker inherits the command's imports and
+    starts in milliseconds, where an embedded :func:`local_cluster` spawns workers that import
+    for 2-3 s, the length of the batch. ``workers`` 1, or one item: in this process."""
+    n = min(check_workers(workers), len(items))
+    if n <= 1:
+        return [fn(x) for x in items]
+    import dask
+
+    # dask's local scheduler starts independent tasks from the last key in sort order: keys
+    # counted down, so the first item starts first (the caller puts the longest first)
+    tasks = [dask.delayed(fn, pure=False)(x, dask_key_name=f"task-{len(items) - i:04d}")
+             for i, x in enumerate(items)]
+    with dask.config.set({"multiprocessing.context": "fork"}):
+        return list(dask.compute(*tasks, scheduler="processes", num_workers=n,
+                                 chunksize=1))
+
+
 class StartingClient:
     """A Dask client being made in a background thread: on an embedded :func:`local_cluster`
     of ``workers`` processes, or on the scheduler at ``scheduler`` (:func:`connect`), then

@@ -84,6 +84,15 @@ def parse_set(text: str) -> tuple[str, object]:
     return key.strip(), parse_value(value)
 
 
+def event_note(events: list[dict]) -> str:
+    """A task's events on its progress line (a braking that locked a wheel or never reached
+    its speed gives other loads than the one asked for: it must not pass unseen)."""
+    if not events:
+        return ""
+    return "; events: " + ", ".join(f"{e['kind']} at {e['time_s']:.3f} s ({e['where']})"
+                                    for e in events)
+
+
 def register(app: typer.Typer) -> None:
     @app.command()
     def loads(
@@ -178,8 +187,8 @@ def register(app: typer.Typer) -> None:
                         f"{len(res.distilled.cases)} instants, FFRF vs static up to "
                         f"{check['max_ffrf_vs_static']:.1%} (dynamic part "
                         f"{check['max_dynamic_part']:.1%}, basis truncation "
-                        f"{check['max_basis_truncation']:.1%}; {res.wall_s:.1f} s)",
-                        highlight=False, markup=False)
+                        f"{check['max_basis_truncation']:.1%}; {res.wall_s:.1f} s)"
+                        + event_note(s.get("events", [])), highlight=False, markup=False)
                 else:
                     console.print(f"  [{done}/{total}] {res.task.label}: FAILED {res.error}",
                                   highlight=False, markup=False)

@@ -5,7 +5,7 @@ files of report/study.py."""
 from __future__ import annotations
 
 import time
-from contextlib import contextmanager
+from functools import partial
 from pathlib import Path
 from typing import Optional
 
@@ -16,19 +16,6 @@ from ..report.thesis import support
 from ._common import (
     abaqus_option, bounded, hardpoints_option, lines_option, load_any, material_option,
     nodes_option, say, select, stations_option, step, units_option, user_errors)
-
-
-@contextmanager
-def timed(wall: dict, phase: str, cpu: dict | None = None):
-    """Add the wall time of the block to ``wall[phase]`` (s), and its CPU time (this process,
-    all threads) to ``cpu[phase]``: on a shared machine the wall time includes the waits."""
-    t, c = time.perf_counter(), time.process_time()
-    try:
-        yield
-    finally:
-        wall[phase] = wall.get(phase, 0.0) + time.perf_counter() - t
-        if cpu is not None:
-            cpu[phase] = cpu.get(phase, 0.0) + time.process_time() - c
 
 
 FIGURES = ("none", "png", "all")
@@ -55,13 +42,13 @@ def register(app: typer.Typer) -> None:
         figures: str = typer.Option(
             "none", "--figures", help="PNG figures: none (report.html needs none), png (the "
             "twist distributions of all variants), all (also each variant folder's)"),
+        workers: int = typer.Option(2, help="Dask worker processes of the embedded cluster "
+                                    "(forked, one variant each at a time; 1: in this process)"),
     ):
         """Twist distribution and free-free modes of every variant (of a vehicle folder, or of
         a bare frame: base and rigid); report.html, tables."""
-        from ..analyses.modal import on_suspension as suspension_modal
-        from ..analyses.statics import twist as twist_analysis
-        from ..analyses.modal.free_free import run_free_free
-        from ..assembly.chassis import build_chassis
+        from ..analyses.cluster import check_workers, forked_map
+        from ..analyses.variant_study import PHASES, expected_cost, study_variant
         from ..errors import InputError
         from ..fe.classify import FREE_FREE_KINDS
         from ..fe.mesh import MeshOptions
@@ -70,10 +57,8 @@ def register(app: typer.Typer) -> None:
 
         with user_errors():
             t0, c0 = time.perf_counter(), time.process_time()
-            phases = ("load", "chassis", "twist", "free_free_modes", "suspension_modes")
-            wall = dict.fromkeys(phases, 0.0)
-            cpu = dict(wall)
             bounded(modes, "--modes")
+            check_workers(workers)
             if figures not in FIGURES:
                 raise InputError(f"must be one of {', '.join(FIGURES)}, got {figures!r}",
                                  field="--figures")
@@ -82,40 +67,40 @@ def register(app: typer.Typer) -> None:
             names = (list(vehicle.variant_names()) if variants == "all"
                      else [v.strip().lower() for v in variants.split(",") if v.strip()])
             models = [select(vehicle, n) for n in names]
-            mesh = MeshOptions()
             corner_model = "connectors" if vehicle.suspension is not None else "spider"
-            twists, spiders, studies, on_suspension = [], [], [], []
-            wall["load"], cpu["load"] = time.perf_counter() - t0, time.process_time() - c0
-            per_variant: dict[str, dict[str, dict]] = {}
-            for v in models:
-                vw, vc = per_variant.setdefault(v.variant, {"wall_s": {}, "cpu_s": {}}).values()
-
-                def phase(name, vw=vw, vc=vc):
-                    return _both(timed(wall, name, cpu), timed(vw, name, vc))
-
-                # the variant's chassis, built once: the twist models, the free-free modes
-                # and the model on the suspension start from it (copies; it is not changed)
-                with phase("chassis"):
-                    chassis = build_chassis(v, mesh)
-                with step(f"{v.variant}: static twist ({corner_model})"), phase("twist"):
-                    twists.append(twist_analysis.run(v, twist_analysis.DEFAULT_LOADS,
-                                                     corner_model, mesh, chassis))
-                    if corner_model != "spider":
-                        spiders.append(twist_analysis.run(v, twist_analysis.DEFAULT_LOADS,
-                                                          "spider", mesh, chassis))
-                with step(f"{v.variant}: free-free modes"), phase("free_free_modes"):
-                    studies.append(run_free_free(v, modes, mesh, chassis=chassis))
-                if vehicle.suspension is not None:
-                    with step(f"{v.variant}: modes on the suspension"), phase("suspension_modes"):
-                        # the thesis's Table 5.7 model: no driver, no engine (6.1)
-                        on_suspension.append(suspension_modal.run(v, modes, mesh,
-                                                                  occupants=False,
-                                                                  chassis=chassis))
+            wall = {"load": time.perf_counter() - t0}
+            cpu = {"load": time.process_time() - c0}
+            n = min(workers, len(models))
+            t_variants = time.perf_counter()
+            with step(f"{len(models)} variants ({', '.join(names)}): twist ({corner_model}), "
+                      f"free-free modes"
+                      + (", modes on the suspension" if vehicle.suspension is not None else "")
+                      + (f"; {n} Dask workers" if n > 1 else "")):
+                order = sorted(range(len(models)), key=lambda i: expected_cost(models[i]),
+                               reverse=True)
+                done = forked_map(partial(study_variant, n_modes=modes, mesh=MeshOptions()),
+                                  [models[i] for i in order], workers)
+                results = [done[order.index(i)] for i in range(len(models))]
+            # the variants' section as it took (wall) and its CPU in the workers; by phase,
+            # each variant's own times summed (phases_s; side by side they overlap in wall)
+            wall["variants"] = time.perf_counter() - t_variants
+            cpu["variants"] = sum(sum(r.cpu_s.values()) for r in results)
+            phases = {key: {p: sum(getattr(r, key).get(p, 0.0) for r in results)
+                            for p in PHASES if any(p in getattr(r, key) for r in results)}
+                      for key in ("wall_s", "cpu_s")}
+            per_variant = {r.variant: {"wall_s": r.wall_s, "cpu_s": r.cpu_s} for r in results}
+            twists = [r.twist for r in results]
+            spiders = [r.spider for r in results if r.spider is not None]
+            studies = [r.free_free for r in results]
+            on_suspension = [r.on_suspension for r in results if r.on_suspension is not None]
+            # the CPU totals count the workers' CPU too (a forked worker's is not this one's)
+            c0 -= cpu["variants"] if n > 1 else 0.0
             with step(f"writing {out}"), staged_output(out) as stage:
                 # wall and CPU time by phase (s) in summary.json: the writing up to that file,
                 # the total from the start of the command (imports not included)
                 write_study(stage, vehicle, twists, studies, spiders, on_suspension, wall, t0,
-                            cpu, c0, figures=figures, variant_times=per_variant)
+                            cpu, c0, figures=figures, variant_times=per_variant,
+                            phase_times={**phases, "workers": n})
                 t_report, c_report = time.perf_counter(), time.process_time()
                 build_report(stage, vehicle)
                 # the page's own time, and the total with it, added to summary.json after
@@ -132,13 +117,6 @@ def register(app: typer.Typer) -> None:
                     f"{riley}; {first}")
             say(f"  time: {time_line(times)}")
             say(f"  report: {out / 'report.html'}")
-
-
-@contextmanager
-def _both(a, b):
-    """Two context managers as one (a phase's time for the study and for its variant)."""
-    with a, b:
-        yield
 
 
 def time_line(times: dict) -> str:

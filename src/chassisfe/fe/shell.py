@@ -156,6 +156,17 @@ class ShellBlock:
         self.drilling_model = drilling_model
         self._elements = self._make_elements()
 
+    def __getstate__(self) -> dict:
+        """Pickled without pyfe3d's elements (Cython objects that do not pickle) and the
+        matrix cache; :meth:`__setstate__` makes the elements again (a study's variant comes
+        back from its Dask worker this way)."""
+        return {k: v for k, v in self.__dict__.items()
+                if k not in ("_elements", "_probe", "_coo_cache")}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._elements = self._make_elements()
+
     def _make_elements(self) -> list:
         """One pyfe3d Quad4 per element: pyfe3d has no batched call, so this loop is forced.
 

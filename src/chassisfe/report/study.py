@@ -10,7 +10,9 @@ suspension (``stiffness_nm_per_deg``, the thesis's supports, Table 4.1) and on r
 (``spider_stiffness_nm_per_deg``, Riley's; empty without a suspension) (Tables 5.2, 5.6),
 with ``variants_on_suspension.csv`` and a section of variants.md for the modes on the
 suspension (Tables 5.4, 5.7); ``summary.json`` (with ``wall_s`` and ``cpu_s``, the time by
-phase, s, when given, and ``variants_s``, each variant's time by phase). The command builds
+phase, s, when given: ``load``, ``variants`` (the variants' analyses, side by side on the
+command's Dask workers), ``writing``, ``report``, ``total``; ``phases_s``, the variants' times
+summed by phase, and ``variants_s``, each variant's time by phase). The command builds
 ``report.html`` from these files (report/interactive.py) and adds its time to summary.json
 (:func:`write_timings`).
 """
@@ -34,7 +36,8 @@ FIGURE_LEVELS = ("none", "png", "all")
 def write_study(stage: Path, vehicle, twists, studies, spiders, on_suspension,
                 wall_s: dict | None = None, started: float | None = None,
                 cpu_s: dict | None = None, cpu_started: float | None = None,
-                figures: str = "all", variant_times: dict | None = None) -> None:
+                figures: str = "all", variant_times: dict | None = None,
+                phase_times: dict | None = None) -> None:
     """All the files above into ``stage``: ``twists`` and ``studies`` one a variant,
     ``spiders`` the spider-corner twists (empty without a suspension), ``on_suspension`` the
     modes on the suspension (empty without one); ``wall_s`` the computing phases' wall times
@@ -42,7 +45,9 @@ def write_study(stage: Path, vehicle, twists, studies, spiders, on_suspension,
     ``total``; ``cpu_s`` and ``cpu_started`` (``time.process_time()``) the same in CPU
     time (``cpu_s``); ``figures``: ``none``, ``png`` or ``all`` (module docstring);
     ``variant_times``: {variant: {"wall_s": {phase: s}, "cpu_s": {phase: s}}}, in
-    summary.json as ``variants_s``; summary.json is written last."""
+    summary.json as ``variants_s``; ``phase_times``: {"wall_s": {phase: s}, "cpu_s": ...,
+    "workers": n}, the variants' times summed by phase, as ``phases_s``; summary.json is
+    written last."""
     if figures not in FIGURE_LEVELS:
         raise ValueError(f"figures must be one of {FIGURE_LEVELS}, got {figures!r}")
     every = figures == "all"
@@ -111,6 +116,8 @@ def write_study(stage: Path, vehicle, twists, studies, spiders, on_suspension,
                             **({"total": now - cpu_started} if cpu_started is not None else {})}
     if variant_times is not None:
         summary["variants_s"] = variant_times
+    if phase_times is not None:
+        summary["phases_s"] = phase_times
     write_json(stage / "summary.json", summary)
 
 
