@@ -16,10 +16,13 @@ import pytest
 
 from chassisfe.analyses.testdata.correlation import measured_series, synthetic_log
 from chassisfe.analyses.testdata.logged_inputs import (ANGLE_MARGIN, braking_inputs, launch_inputs,
-                                                       skidpad_inputs, turn_inputs)
+                                                       skidpad_inputs, turn_braking_inputs,
+                                                       turn_inputs)
 from chassisfe.analyses.testdata.recreations import CorrelateOptions, manoeuvre_options
 from chassisfe.analyses.testdata.signals import Series
+from chassisfe.errors import InputError
 from chassisfe.manoeuvres.braking import BrakingOptions
+from chassisfe.manoeuvres.registry import lookup
 from chassisfe.manoeuvres.turn import TurnOptions, run as run_turn, steering_input
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.channel_map import load_channel_map
@@ -117,3 +120,52 @@ def test_braking_read_off_a_speed_trace_and_recreated_as_the_braking(tmp_path):
     opts = manoeuvre_options(None, series, cmap, CorrelateOptions(model_kwargs=COARSE))
     assert isinstance(opts, BrakingOptions)
     assert (opts.speed, opts.decel, opts.end_speed) == (got.speed, got.decel, got.end_speed)
+
+
+def _turn_braking_log(t_brake: float) -> dict[str, Series]:
+    """10 m/s on R = 12 m to the right: the rack and the yaw rate ramp over 0.3 s from 1 s,
+    then braking at 8 m/s^2 from ``t_brake`` to 4 m/s and rolling on; yaw rate v / R (SAE)
+    throughout."""
+    t = np.arange(0.0, t_brake + 1.6, 0.01)
+    v = 10.0 - 8.0 * np.clip(t - t_brake, 0.0, 0.75)
+    ramp = np.clip((t - 1.0) / 0.3, 0.0, 1.0)
+    return {"Speed": Series("Speed", "", "m/s", t, v),
+            "Yaw": Series("Yaw", "", "rad/s", t, v / 12.0 * ramp),
+            "Steer": Series("Steer", "", "m", t, 0.02 * ramp)}
+
+
+def test_turn_braking_read_off_and_recreated_as_the_braking_in_a_turn(tmp_path):
+    """The log of ``_turn_braking_log`` braking at 1.9 s: the turn before the braking read as
+    the skidpad's (speed 10 m/s, R = v / r = 12 m right, the 0.3 s steer ramp from 1 s), the
+    braking as the braking's (from 1.9 s at 8 m/s^2 for 0.75 s to 4 m/s), the steady turn
+    1.9 - 1.0 - 0.3 = 0.6 s; the recreated run is the registry's turn-braking at those values,
+    resolved on the example (1.5 s: the steering calibration), no multibody run.
+    Braking at 3 s instead the log yaws 0.125 + 1.7 x 10 / 12 + 0.75 x 7 / 12 = 1.979 rad
+    (113 deg) to the braking's end: refused (80 at most)."""
+    cmap = _map(tmp_path, "turn-braking", "  Speed: {quantity: speed}\n"
+                "  Yaw: {quantity: angular_rate, axis: z}\n  Steer: {quantity: rack_travel}\n")
+    series = _turn_braking_log(1.9)
+    turn, brake = turn_braking_inputs(series, cmap)
+    assert turn.direction == "right"
+    assert turn.speed == pytest.approx(10.0, abs=0.01)
+    assert turn.radius == pytest.approx(12.0, rel=1e-3)
+    assert turn.start == pytest.approx(1.0, abs=0.02)
+    assert turn.steer_time == pytest.approx(0.3, abs=0.02)
+    assert brake.start == pytest.approx(1.9, abs=0.05)
+    assert brake.decel == pytest.approx(8.0, rel=0.03)
+    assert brake.end_speed == pytest.approx(4.0, abs=0.1)
+    assert brake.duration == pytest.approx(0.75, abs=0.05)
+    opts = manoeuvre_options(None, series, cmap, CorrelateOptions(model_kwargs=COARSE))
+    assert type(opts) is lookup("turn-braking").options
+    assert (opts.speed, opts.auto_speed, opts.radius, opts.direction, opts.steer_time) == (
+        turn.speed, False, turn.radius, "right", turn.steer_time)
+    assert (opts.decel, opts.end_speed, opts.brake_time) == (brake.decel, brake.end_speed,
+                                                             brake.duration)
+    assert opts.corner_time == pytest.approx(0.6, abs=0.05)
+    assert opts.corner_time == brake.start - turn.start - turn.steer_time
+    # resolved on the example, it brakes where the log does after the steering's start, as long
+    resolved = opts.resolve(load_vehicle(EXAMPLE))
+    assert resolved.brake_start - resolved.turn_start == pytest.approx(brake.start - turn.start)
+    assert resolved.brake_end - resolved.brake_start == pytest.approx(brake.duration)
+    with pytest.raises(InputError, match=r"m\.yaml: channels: the log yaws 113 deg"):
+        turn_braking_inputs(_turn_braking_log(3.0), cmap)

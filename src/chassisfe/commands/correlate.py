@@ -42,11 +42,12 @@ def correlate(
     order: int = typer.Option(2, help="chassis beam order: 1 or 2"),
     elements: int = typer.Option(4, help="chassis elements per member"),
 ) -> None:
-    """Recreate the logged test (a bump at the logged speed; a turn, skidpad or launch at the
-    logged speed, steering and yaw; a static twist at the logged load; the car settled at
-    rest), process both sides alike (resample, zero-phase low-pass), align by
-    cross-correlation, and compare per channel (RMS, NRMS, R^2, peak error, lag); with --fit,
-    calibrate those parameters by least squares with 95 % intervals. Writes metrics.csv (in
+    """Recreate the logged test (test.kind of the map: a bump at the logged speed; a turn,
+    skidpad, launch, braking or turn-braking at the logged speed, steering, yaw and
+    deceleration; a static twist at the logged load; the car settled at rest), process both
+    sides alike (resample, zero-phase low-pass), align by cross-correlation, and compare per
+    channel (RMS, NRMS, R^2, peak error, lag); with --fit, calibrate those parameters by
+    least squares with 95 % intervals. Writes metrics.csv (in
     microstrain, mm, deg/s, g, km/h under the map's channel names), overlay plots,
     history.nc, summary.json and report.html."""
     from ..analyses.testdata.calibration import calibrate, parameter_value

@@ -30,7 +30,8 @@ DISPLAY = {"spring_dl": ("mm", 1e3), "rack_travel": ("mm", 1e3), "wheel_speed": 
 #: quantities a fit and the alignment use by default (the others are inputs or steady)
 DYNAMIC = ("spring_dl", "acceleration", "angular_rate", "strain")
 #: the tests a log can record and the correlation recreates (analyses/testdata/recreations.py)
-TEST_KINDS = ("bump", "twist", "turn", "skidpad", "launch", "braking", "settle")
+TEST_KINDS = ("bump", "twist", "turn", "skidpad", "launch", "braking", "turn-braking",
+              "settle")
 #: strain gauge directions: along the tube, at +-45 deg to it, and a +-45 pair read as shear
 DIRECTIONS = ("axial", "+45", "-45", "torsion")
 

@@ -1,7 +1,7 @@
 """The manoeuvre inputs a log implies (docs/testdata.md): speed, steering and yaw read off the
 logged channels (after the map's processing, ``analyses/testdata/signals.process``), for the
-recreated
-turn, skidpad, launch and braking of ``analyses/testdata/recreations.py``.
+recreated turn, skidpad, launch, braking and braking in a turn of
+``analyses/testdata/recreations.py``.
 
 - **Speed**: the speed channels' mean, else the mean of the front wheel speeds (free rolling
   on this rear-driven model; the driven rear wheels slip in a launch).
@@ -25,15 +25,21 @@ turn, skidpad, launch and braking of ``analyses/testdata/recreations.py``.
 - **Braking**: the same on -a: the braking is the longest run of samples with a < a_min / 2,
   started back to where a last rose above a_min / 4; its speed there v_0, its deceleration
   the mean of -a over the run (``decel``) and the speed at its end (``end_speed``, at least
-  the 1 m/s the slip tyre's regularised slips allow).
+  the 1 m/s the slip tyre's regularised slips allow), its length t_1 - t_0 (``duration``).
+- **Braking in a turn**: the braking as above on the whole log; the turn as the skidpad's
+  (speed, R = v / r, steer ramp) on the log before the braking's start t_b (in the braking r =
+  v / R falls with the speed); the steady turn before the braking t_b - t_on - T. The yaw from
+  the steering's start to the braking's end, the integral of r, at most 80 deg (the wheels'
+  limit, ``manoeuvres/tyres/wheels.MAX_YAW``: the recreated run goes through it all).
 
-The speed in a turn or skidpad is the mean from the steering's start to the end of the log.
+The speed in a turn or skidpad is the mean from the steering's start to the end of the log (of
+a braking in a turn, to the braking's start).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -42,6 +48,7 @@ from ...model.testlog import ChannelMap
 from ...model.vehicle import Vehicle
 from .signals import Series, process
 from ...manoeuvres.turn import steer_table
+from ...manoeuvres.tyres.wheels import MAX_YAW
 
 MAX_ANGLE = math.radians(70.0)
 ANGLE_MARGIN = 0.98
@@ -56,7 +63,8 @@ class LoggedInputs:
     start: float
     radius: float | None = None          # signed, + right
     angle: float | None = None           # of a skidpad; a turn's follows from ``duration``
-    duration: float | None = None        # of a turn: from the end of the steering ramp
+    duration: float | None = None        # of a turn: from the end of the steering ramp;
+    #                                      of a braking: its length
     steer_time: float | None = None
     rack: float | None = None
     launch_time: float | None = None
@@ -111,10 +119,14 @@ def _steer_ramp(rack: Series) -> tuple[float, float, float]:
     return plateau, float(t5 - 0.05 * length), float(length)
 
 
+def _yawed(r: Series, t0: float, t1: float = math.inf) -> float:
+    """|integral of the yaw rate from t0 to t1| (rad)."""
+    keep = (r.time >= t0) & (r.time <= t1)
+    return abs(float(np.trapezoid(r.values[keep], r.time[keep])))
+
+
 def _yaw_angle(r: Series, t_on: float) -> float:
-    keep = r.time >= t_on
-    turned = abs(float(np.trapezoid(r.values[keep], r.time[keep])))
-    return min(ANGLE_MARGIN * turned, MAX_ANGLE)
+    return min(ANGLE_MARGIN * _yawed(r, t_on), MAX_ANGLE)
 
 
 def turn_inputs(series: dict[str, Series], cmap: ChannelMap, vehicle: Vehicle) -> LoggedInputs:
@@ -142,7 +154,8 @@ def skidpad_inputs(series: dict[str, Series], cmap: ChannelMap) -> LoggedInputs:
     r = _series(series, cmap, "angular_rate", "z")[0]
     big = np.abs(r.values).max()
     if not big > 0:
-        raise InputError("the logged yaw rate is zero: no skidpad to recreate")
+        raise InputError(f"the logged yaw rate is zero: no {cmap.test.kind} to recreate",
+                         file=cmap.file, field="channels")
     turning = np.flatnonzero(np.abs(r.values) >= 0.5 * big)
     rate = float(np.median(r.values[turning[len(turning) // 2:]]))   # past any overshoot
     v = speed_history(series, cmap)
@@ -191,5 +204,42 @@ def braking_inputs(series: dict[str, Series], cmap: ChannelMap) -> LoggedInputs:
     above = np.flatnonzero(a[:i0] > 0.25 * a_min)
     if len(above):
         i0 = int(above[-1]) + 1
-    return LoggedInputs(float(v.values[i0]), float(v.time[i0]), decel=core,
+    return LoggedInputs(float(v.values[i0]), float(v.time[i0]),
+                        duration=float(v.time[i1] - v.time[i0]), decel=core,
                         end_speed=max(float(v.values[i1]), 1.0))
+
+
+def _before(s: Series, t: float) -> Series:
+    keep = s.time < t
+    return replace(s, time=s.time[keep], values=s.values[keep])
+
+
+def turn_braking_inputs(series: dict[str, Series],
+                        cmap: ChannelMap) -> tuple[LoggedInputs, LoggedInputs]:
+    """(turn, braking) of a braking in a turn (module docstring): the braking of
+    :func:`braking_inputs` on the whole log, the turn of :func:`skidpad_inputs` on the log
+    before the braking's start."""
+    brake = braking_inputs(series, cmap)
+    r = _series(series, cmap, "angular_rate", "z")[0]
+    if np.count_nonzero(r.time < brake.start) < 2:
+        raise InputError(f"the braking starts at the log's start ({brake.start:.3f} s): no "
+                         "turn before it to recreate", file=cmap.file, field="channels")
+    turn = skidpad_inputs({n: _before(s, brake.start) for n, s in series.items()}, cmap)
+    yawed = _yawed(r, turn.start, brake.start + brake.duration)
+    if yawed > MAX_YAW:
+        raise InputError(f"the log yaws {math.degrees(yawed):.0f} deg from the steering's "
+                         f"start to the braking's end: a turn on wheels is limited to "
+                         f"{math.degrees(MAX_YAW):.0f} deg", file=cmap.file, field="channels")
+    return turn, brake
+
+
+def corner_time(turn: LoggedInputs, brake: LoggedInputs, steer_time: float,
+                cmap: ChannelMap) -> float:
+    """The steady turn before the braking (s): t_b - t_on - T, from the end of the steer
+    ramp (``steer_time`` T after the steering's start t_on) to the braking's start t_b."""
+    steady = brake.start - turn.start - steer_time
+    if not steady > 0:
+        raise InputError(f"the braking starts {brake.start - turn.start:.3f} s after the "
+                         f"steering, before its {steer_time:.3f} s ramp ends: no steady turn "
+                         "to brake in", file=cmap.file, field="channels")
+    return steady

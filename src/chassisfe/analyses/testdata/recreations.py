@@ -12,7 +12,11 @@ as a history Dataset the correlation compares (``analyses/testdata/correlation.p
 - ``launch``: the launch of ``manoeuvres/launch.py`` from the logged speed at its start, for
   the logged launch's length;
 - ``braking``: the braking of ``manoeuvres/braking.py`` from the logged speed at its start at
-  the logged deceleration, to the logged end speed.
+  the logged deceleration, to the logged end speed;
+- ``turn-braking``: the braking in a turn of ``manoeuvres/skidpad.py`` at the logged cornering
+  speed on the logged path's radius (as the skidpad, read off the log before the braking),
+  the logged steer ramp and steady turn, then braking at the logged deceleration for the
+  logged braking's length, to its end speed.
 
 Each approaches as its manoeuvre does (a ramp to the speed and a hold; ``ramp_time`` and
 ``hold_time`` of :class:`CorrelateOptions`, or the manoeuvre's own when None); the compared
@@ -61,9 +65,9 @@ from ...manoeuvres.braking import BrakingOptions
 from ...manoeuvres.bump import BumpOptions, run as run_bump
 from ...manoeuvres.launch import LaunchOptions
 from ...manoeuvres.simulate import simulate
-from ...manoeuvres.skidpad import SkidpadOptions
-from .logged_inputs import (braking_inputs, launch_inputs, skidpad_inputs, turn_angle,
-                            turn_inputs)
+from ...manoeuvres.skidpad import BrakingInTurnOptions, SkidpadOptions
+from .logged_inputs import (braking_inputs, corner_time, launch_inputs, skidpad_inputs,
+                            turn_angle, turn_braking_inputs, turn_inputs)
 from .signals import Series
 from .strain_gauges import frame_block, gauge_strains, modal_strains, sites_for
 from ...manoeuvres.turn import TurnOptions
@@ -125,8 +129,8 @@ def _completed(result):
 
 def manoeuvre_options(vehicle: Vehicle, series: dict[str, Series], cmap: ChannelMap,
                       options: CorrelateOptions):
-    """The options of the turn, skidpad, launch or braking the log implies (module
-    docstring)."""
+    """The options of the turn, skidpad, launch, braking or braking in a turn the log implies
+    (module docstring)."""
     kind = cmap.test.kind
     if kind == "turn":
         got = turn_inputs(series, cmap, vehicle)
@@ -149,13 +153,23 @@ def manoeuvre_options(vehicle: Vehicle, series: dict[str, Series], cmap: Channel
         got = braking_inputs(series, cmap)
         return BrakingOptions(speed=got.speed, decel=got.decel, end_speed=got.end_speed,
                               **options.approach(2.0, 0.3))
+    if kind == "turn-braking":
+        turn, brake = turn_braking_inputs(series, cmap)
+        steer = turn.steer_time or BrakingInTurnOptions.steer_time
+        return BrakingInTurnOptions(
+            speed=turn.speed, auto_speed=False, radius=abs(turn.radius),
+            direction=turn.direction, steer_time=steer,
+            corner_time=corner_time(turn, brake, steer, cmap), decel=brake.decel,
+            end_speed=brake.end_speed, brake_time=brake.duration,
+            **options.approach(2.0, 0.3))
     raise InputError(f"test kind {kind!r} is not a manoeuvre from logged inputs",
                      file=cmap.file, field="test.kind")
 
 
 def recreate_manoeuvre(vehicle: Vehicle, series: dict[str, Series], cmap: ChannelMap,
                        options: CorrelateOptions, progress=None):
-    """The turn, skidpad, launch or braking at the logged inputs; the ManoeuvreResult."""
+    """The turn, skidpad, launch, braking or braking in a turn at the logged inputs; the
+    ManoeuvreResult."""
     opts = manoeuvre_options(vehicle, series, cmap, options)
     return _completed(simulate(vehicle, opts, progress))
 
@@ -245,7 +259,7 @@ def run_test(vehicle: Vehicle, series: dict[str, Series], cmap: ChannelMap,
     if kind == "bump":
         speed = logged_speed(series, cmap)
         return with_gauges(recreate(vehicle, speed, cmap, options, progress), cmap)
-    if kind in ("turn", "skidpad", "launch", "braking"):
+    if kind in ("turn", "skidpad", "launch", "braking", "turn-braking"):
         return with_gauges(recreate_manoeuvre(vehicle, series, cmap, options, progress), cmap)
     raise InputError(f"test kind {kind!r} is not recreated", file=cmap.file,
                      field="test.kind")
