@@ -56,6 +56,16 @@ def quiet_distributed() -> None:
     logging.getLogger("distributed").setLevel(max(logging.WARNING, root))
 
 
+#: what the workers of an embedded cluster import before their first task, once, in
+#: multiprocessing's fork server that then forks them: spawned, each worker imported them
+#: anew (7 s of CPU a worker while the command did its own work on the same two cores: a
+#: LocalCluster of 2 ran its first tasks 5.4-10.5 s after its start, 2.5-5.1 s forked from a
+#: preloaded server). Not exudyn: its fast or checked module is chosen per batch before
+#: its first import (``manoeuvres/simulate.choose_exudyn_module``).
+WORKER_PRELOAD = ("scipy.sparse.linalg", "scipy.linalg", "xarray", "pint",
+                  "chassisfe.analyses.loads.study", "chassisfe.analyses.design.optimise")
+
+
 def local_cluster(workers: int):
     """The embedded Dask cluster (``workers`` processes of one thread each), quiet: no
     dashboard, the workers' logs silenced (a task's failure comes back as its result; an
@@ -68,7 +78,13 @@ def local_cluster(workers: int):
     import dask
     from dask.distributed import LocalCluster
 
-    dask.config.set({"distributed.worker.profile.enabled": False})
+    import multiprocessing
+
+    # workers forked from a server that imported WORKER_PRELOAD (set before it starts: the
+    # first cluster of a process starts it, later ones fork from it too)
+    multiprocessing.get_context("forkserver").set_forkserver_preload(list(WORKER_PRELOAD))
+    dask.config.set({"distributed.worker.profile.enabled": False,
+                     "distributed.worker.multiprocessing-method": "forkserver"})
     n = check_workers(workers)
     # quiet while it starts: an interrupt then has the nannies log "failed to start" with
     # their tracebacks; a cluster that truly cannot start raises all the same
@@ -76,8 +92,11 @@ def local_cluster(workers: int):
     try:
         with warnings.catch_warnings():
             warnings.filterwarnings("ignore", message="Port .* is already in use")
+            # env: this process's environment now, as a spawned worker would see it (a fork
+            # server keeps the one it started with; e.g. CHASSISFE_CACHE_DIR set since)
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.CRITICAL)
+                                   dashboard_address=None, silence_logs=logging.CRITICAL,
+                                   env=dict(os.environ))
     except KeyboardInterrupt:
         abandon_cluster()
         raise
@@ -89,8 +108,9 @@ def forked_map(fn, items: list, workers: int) -> list:
     """``[fn(x) for x in items]`` on Dask's multiprocessing scheduler: up to ``workers``
     processes forked from this one, in the order given. For a small batch of short tasks
     (the study's variants, seconds each): a forked worker inherits the command's imports and
-    starts in milliseconds, where an embedded :func:`local_cluster` spawns workers that import
-    for 2-3 s, the length of the batch. ``workers`` 1, or one item: in this process."""
+    state and starts in milliseconds, where an embedded :func:`local_cluster` starts its
+    cluster and a fork server (1-3 s, the length of the batch). ``workers`` 1, or one item:
+    in this process."""
     n = min(check_workers(workers), len(items))
     if n <= 1:
         return [fn(x) for x in items]
