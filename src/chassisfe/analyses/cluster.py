@@ -110,7 +110,8 @@ def forked_map(fn, items: list, workers: int) -> list:
     (the study's variants, seconds each): a forked worker inherits the command's imports and
     state and starts in milliseconds, where an embedded :func:`local_cluster` starts its
     cluster and a fork server (1-3 s, the length of the batch). ``workers`` 1, or one item:
-    in this process."""
+    in this process. Call it with no other thread of this process running (a spinner's, a
+    client's): a fork copies the locks they hold, not the threads that release them."""
     n = min(check_workers(workers), len(items))
     if n <= 1:
         return [fn(x) for x in items]

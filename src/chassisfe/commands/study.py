@@ -72,15 +72,18 @@ def register(app: typer.Typer) -> None:
             cpu = {"load": time.process_time() - c0}
             n = min(workers, len(models))
             t_variants = time.perf_counter()
-            with step(f"{len(models)} variants ({', '.join(names)}): twist ({corner_model}), "
-                      f"free-free modes"
-                      + (", modes on the suspension" if vehicle.suspension is not None else "")
-                      + (f"; {n} Dask workers" if n > 1 else "")):
-                order = sorted(range(len(models)), key=lambda i: expected_cost(models[i]),
-                               reverse=True)
-                done = forked_map(partial(study_variant, n_modes=modes, mesh=MeshOptions()),
-                                  [models[i] for i in order], workers)
-                results = [done[order.index(i)] for i in range(len(models))]
+            # plain lines, no spinner: a spinner's thread must not be running when the
+            # workers fork from this process
+            say(f"  {len(models)} variants ({', '.join(names)}): twist ({corner_model}), "
+                "free-free modes"
+                + (", modes on the suspension" if vehicle.suspension is not None else "")
+                + (f", on {n} Dask workers" if n > 1 else ""))
+            order = sorted(range(len(models)), key=lambda i: expected_cost(models[i]),
+                           reverse=True)
+            done = forked_map(partial(study_variant, n_modes=modes, mesh=MeshOptions()),
+                              [models[i] for i in order], workers)
+            results = [done[order.index(i)] for i in range(len(models))]
+            say(f"  variants done ({time.perf_counter() - t_variants:.2f} s)")
             # the variants' section as it took (wall) and its CPU in the workers; by phase,
             # each variant's own times summed (phases_s; side by side they overlap in wall)
             wall["variants"] = time.perf_counter() - t_variants
