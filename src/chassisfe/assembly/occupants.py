@@ -64,6 +64,8 @@ def _new_node(model: FEModel, label: str, xyz) -> int:
 
 
 def _add_coupling(model: FEModel, ref: int, chassis: np.ndarray, body: Occupant) -> None:
+    if body.coupling is None:
+        raise ValueError(f"occupant {body.name!r} has no distributing coupling")
     G = distributing_coupling(model.xyz[chassis], body.coupling.weight_array(),
                               model.xyz[ref])
     seat = (DOFS_PER_NODE * chassis[:, None] + np.arange(3)).ravel()

@@ -197,7 +197,8 @@ def register(app: typer.Typer) -> None:
                           highlight=False, markup=False)
         failed = result.failed
         for t in failed:
-            why = t.error if not t.ok else f"did not complete ({t.distilled.summary['stop']})"
+            why = (t.error if t.distilled is None  # not t.ok
+                   else f"did not complete ({t.distilled.summary['stop']})")
             console.print(f"  failed: {t.task.label}: {why}", highlight=False, markup=False)
         console.print(f"  results in {out}", highlight=False, markup=False)
         if failed:

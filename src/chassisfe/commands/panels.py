@@ -25,6 +25,9 @@ def register(app: typer.Typer) -> None:
     app.command("panel-study")(panel_study)
 
 
+_DEFAULT_CORES = ",".join(f"{c:g}" for c in DEFAULT_CORES_MM)
+
+
 def _numbers(text: str, field: str) -> list[float]:
     try:
         return [float(v) for v in text.split(",") if v.strip()]
@@ -38,7 +41,7 @@ def panel_study(
     width_mm: float = typer.Option(400.0, "--width-mm", help="panel width (mm)"),
     layups: str = typer.Option(",".join(DEFAULT_LAYUPS), "--layups",
                                help="comma-separated symmetric layups, e.g. '[45/-45/0]_S'"),
-    cores_mm: str = typer.Option(",".join(f"{c:g}" for c in DEFAULT_CORES_MM), "--cores-mm",
+    cores_mm: str = typer.Option(_DEFAULT_CORES, "--cores-mm",
                                  help="core thicknesses (mm) put at each layup's mid-plane"),
     edges: str = typer.Option("simply-supported", "--edges",
                               help=f"edge support: {' or '.join(EDGES)}"),

@@ -83,7 +83,8 @@ def register(app: typer.Typer) -> None:
                      else [v.strip().lower() for v in variants.split(",") if v.strip()])
             models = [select(vehicle, n) for n in names]
             mesh = MeshOptions()
-            corner_model = "connectors" if vehicle.suspension is not None else "spider"
+            corner_model: twist_analysis.TwistSupport = (
+                "connectors" if vehicle.suspension is not None else "spider")
             twists, spiders, studies, on_suspension = [], [], [], []
             wall["load"], cpu["load"] = time.perf_counter() - t0, time.process_time() - c0
             per_variant: dict[str, dict[str, dict]] = {}

@@ -51,7 +51,7 @@ def inertia_relief(K: sp.spmatrix, M: sp.spmatrix, F: np.ndarray, reduction: Red
     Kr = (T.T @ K @ T).tocsc()
     Mr = (T.T @ M @ T).tocsc()
     Rq = R[reduction.masters]
-    if np.linalg.norm(T @ Rq - R) > 1e-8 * max(np.linalg.norm(R), 1.0):
+    if np.linalg.norm(T @ Rq - R) > 1e-8 * max(float(np.linalg.norm(R)), 1.0):
         raise SolverError("inertia relief: a rigid-body field violates the constraints")
     Fr = T.T @ F
     MR = Mr @ Rq

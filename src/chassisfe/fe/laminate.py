@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from composites import laminated_plate
@@ -73,7 +74,8 @@ class Laminate:
     laminaprops: tuple[tuple[float, ...], ...]
     densities: tuple[float, ...]
     shear_correction: str | None = "rohwer"
-    clt: object = field(default=None, repr=False)  # the composites.Laminate behind it
+    # the composites.Laminate behind it (Any: composites is untyped)
+    clt: Any = field(default=None, repr=False)
 
     @property
     def A(self) -> np.ndarray:

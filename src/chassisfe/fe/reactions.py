@@ -33,7 +33,7 @@ def multipliers(C: sp.spmatrix, r: np.ndarray) -> np.ndarray:
     else:
         lam = spla.splu((C @ C.T).tocsc()).solve(np.asarray(C @ r))
     miss = np.linalg.norm(C.T @ lam - r)
-    if miss > CONSISTENCY * max(np.linalg.norm(r), 1e-300) and miss > 1e-9:
+    if miss > CONSISTENCY * max(float(np.linalg.norm(r)), 1e-300) and miss > 1e-9:
         raise SolverError(f"constraint forces: the residual is not a constraint force "
                           f"(|r - C^T lambda| = {miss:.3g} of |r| = {np.linalg.norm(r):.3g}): "
                           f"the displacement is not an equilibrium")

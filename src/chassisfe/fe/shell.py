@@ -32,6 +32,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 from pyfe3d import INT, Quad4, Quad4Data, Quad4Probe
 from pyfe3d.shellprop_utils import laminated_plate as pyfe3d_laminated_plate
 
@@ -121,8 +122,12 @@ class ShellBlock:
     element), by default Abaqus's (see the module docstring).
     """
 
+    # a panel's edge nodes, set by assembly.panels.attach_panel on the shells it adds (other
+    # shells have none: read with hasattr)
+    edge_nodes: np.ndarray
+
     def __init__(self, name: str, coords: np.ndarray, quads: np.ndarray, laminate: Laminate,
-                 material_axes: np.ndarray | None = None, drilling_model: int = 0):
+                 material_axes: npt.ArrayLike | None = None, drilling_model: int = 0):
         self.name = name
         self.coords = np.ascontiguousarray(coords, dtype=float)
         self.quads = np.asarray(quads, dtype=INT)

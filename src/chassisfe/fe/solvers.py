@@ -98,7 +98,7 @@ def solve_static(K: sp.spmatrix, F: np.ndarray, reduction: Reduction | None = No
     u = red.expand(q)
     if not np.all(np.isfinite(u)):
         raise SolverError("static solution is not finite: the structure is not supported enough")
-    residual = np.linalg.norm(Ka @ q[act] - Fr[act]) / max(np.linalg.norm(Fr[act]), 1e-300)
+    residual = np.linalg.norm(Ka @ q[act] - Fr[act]) / max(float(np.linalg.norm(Fr[act])), 1e-300)
     if residual > 1e-6:
         raise SolverError(f"static solve inaccurate (relative residual {residual:.1e}): "
                           "the stiffness is near singular (a mechanism or a missing support?)")

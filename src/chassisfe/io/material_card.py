@@ -42,13 +42,17 @@ def load_material_card(path: str | Path) -> OrthotropicMaterial:
         values[nu] = number(doc, d[nu], (nu,), None)
         if not -1.0 < values[nu] < 1.0:
             raise doc.error((nu,), f"must lie in (-1, 1), got {values[nu]:g}")
+    strengths: dict[str, float | None] = {}     # None: not on the card
     for s in STRENGTHS:
         key = f"{s}_mpa"
-        values[s] = number(doc, d[key], (key,), 0.0, True) * 1e6 if d.get(key) is not None \
+        strengths[s] = number(doc, d[key], (key,), 0.0, True) * 1e6 if d.get(key) is not None \
             else None
     rho = (number(doc, d["rho_kg_m3"], ("rho_kg_m3",), 0.0, True)
            if d.get("rho_kg_m3") is not None else None)
     mat = OrthotropicMaterial(d["name"].strip(), rho=rho, source=str(d.get("source", path)),
-                              allowables_source=str(d.get("allowables_source", "")), **values)
+                              allowables_source=str(d.get("allowables_source", "")), **values,
+                              xt=strengths["xt"], xc=strengths["xc"], yt=strengths["yt"],
+                              yc=strengths["yc"], s12=strengths["s12"],
+                              s_interlaminar=strengths["s_interlaminar"])
     mat.check(str(path))
     return mat

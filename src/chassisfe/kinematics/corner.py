@@ -336,13 +336,13 @@ def _sweep(corner: Corner, targets: Sequence[tuple[float, float]], key) -> list[
     order = sorted(range(len(targets)), key=lambda i: key(targets[i]))
     up = [i for i in order if key(targets[i]) >= 0]
     down = [i for i in reversed(order) if key(targets[i]) < 0]
-    states: list[CornerState | None] = [None] * len(targets)
+    states: dict[int, CornerState] = {}
     for branch in (up, down):
         pose = _design()
         for i in branch:
             pose = _march(lk, pose, targets[i])
             states[i] = lk.state(*pose)
-    return states
+    return [states[i] for i in range(len(targets))]
 
 
 @dataclass(frozen=True)

@@ -32,12 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.tyre_law import TyreLaw
-from .tyres.force import SpeedDrive, _state, contact_forces
+from .tyres.force import TorqueDrive, _state, contact_forces
 from ..mbd.vehicle import VehicleMBD
 from .tyres.wheels import Wheel
 
 
-def add_brakes(vm: VehicleMBD, wheels: dict[str, Wheel], drive: SpeedDrive, bias: float,
+def add_brakes(vm: VehicleMBD, wheels: dict[str, Wheel], drive: TorqueDrive, bias: float,
                axle_of: dict[str, str]) -> dict[str, float]:
     """Brake torque on every wheel (module docstring), reacted on its upright; returns each
     corner's share of the total torque."""

@@ -228,9 +228,10 @@ class WheelTurn:
         """Friction use against the tyre's limit (``limit_use`` above); 0 without load."""
         on = fz > 0
         z = np.maximum(fz, 1e-9)
-        if self.tyre.friction is not None or getattr(self.tyre, "tyre", None) is None:
+        law = None if self.tyre.friction is not None else getattr(self.tyre, "tyre", None)
+        if law is None:
             return np.where(on, np.hypot(fx, fy) / ((self.tyre.friction or 1.0) * z), 0.0)
-        f = self.tyre.tyre.forces(z, 0.0, 0.0)
+        f = law.forces(z, 0.0, 0.0)
         return np.where(on, np.hypot(fx / (f.mu_x * z), fy / (f.mu_y * z)), 0.0)
 
     @property

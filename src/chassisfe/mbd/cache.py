@@ -83,6 +83,8 @@ def cache_enabled() -> bool:
 def _code_version() -> bytes:
     h = hashlib.sha256(f"format {FORMAT}".encode())
     for module in _CODE:
+        if module.__file__ is None:
+            raise RuntimeError(f"{module.__name__} has no source file to hash")
         h.update(Path(module.__file__).read_bytes())
     return h.digest()
 

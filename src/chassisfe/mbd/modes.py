@@ -105,12 +105,14 @@ def craig_bampton_modes(cm: CondensedModel, interface_nodes, n_modes: int | None
     inner = np.setdiff1d(np.arange(cm.n_dof), b)
     M = cm.M                                       # M sparse (lumped)
     Mii = M[inner][:, inner]
-    if n_modes is None and cutoff_hz is None:
-        raise ValueError("give n_modes or cutoff_hz")
+    if n_modes is None:
+        if cutoff_hz is None:
+            raise ValueError("give n_modes or cutoff_hz")
+        cutoff_omega2 = (2 * np.pi * float(cutoff_hz)) ** 2
 
     solve = cm.fixed_solver(b)                     # fixed interface: positive definite, sparse
     if n_modes is None:
-        phi = _modes_below(cm, inner, Mii, solve, (2 * np.pi * float(cutoff_hz)) ** 2)
+        phi = _modes_below(cm, inner, Mii, solve, cutoff_omega2)
     else:
         n_fixed = min(int(n_modes), len(inner))
         phi = np.zeros((len(inner), 0))

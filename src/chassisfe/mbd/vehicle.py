@@ -27,6 +27,7 @@ manoeuvre only switch constraints (``activeConnector``) and offsets.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -74,8 +75,8 @@ class GroundNode:
 class VehicleMBD:
     """The assembled multibody vehicle and what a manoeuvre needs to drive and read it."""
 
-    SC: object
-    mbs: object
+    SC: Any                              # exudyn's SystemContainer and MainSystem (Any:
+    mbs: Any                             # exudyn is untyped)
     options: MBDOptions
     fe: VehicleModel
     layout: Layout

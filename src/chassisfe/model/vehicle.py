@@ -139,7 +139,7 @@ class Vehicle:
 
     def with_variant(self, name: str | None) -> "Vehicle":
         """The vehicle as the named variant (``base`` or None: unchanged)."""
-        if name in (None, "", "base"):
+        if name is None or name in ("", "base"):
             return self
         key = name.lower()
         variant = self.variants.get(key, BUILTIN_VARIANTS.get(key))

@@ -45,7 +45,7 @@ def check_dataset(path: Path, dimension: str | None) -> None:
                          file=str(path)) from None
     if dimension is not None and dimension not in dims:
         raise InputError(f"not a chassisfe history: no {dimension!r} dimension "
-                         f"(has {', '.join(sorted(dims)) or 'none'})", file=str(path))
+                         f"(has {', '.join(sorted(map(str, dims))) or 'none'})", file=str(path))
 
 
 def check_csv(path: Path) -> None:

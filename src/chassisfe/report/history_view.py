@@ -60,7 +60,7 @@ def _pickup_axles(pickups: list[str], geo: dict | None) -> dict[str, str]:
         mid = float(np.mean([c["wheel_centre"][0] for c in geo["corners"].values()]))
     index = {n: i for i, n in enumerate(names)}
     for p in pickups:
-        if p in index and mid is not None:
+        if p in index and xyz is not None and mid is not None:   # xyz and mid: set together
             out[p] = "front" if xyz[index[p], 0] > mid else "rear"
         else:
             out[p] = "rear" if p.upper().startswith("R") else "front"

@@ -33,6 +33,8 @@ def mode_rows(study: ModalStudy) -> list[list]:
     """Rows of modes.csv: the rigid-body modes, then the elastic ones with their kind."""
     m = study.modes
     rows = []
+    if m.rigid_generalized_mass is None:
+        raise ValueError("the modal result has no rigid-body generalized masses")
     for i, (f, gm) in enumerate(zip(m.rigid_frequencies_hz, m.rigid_generalized_mass)):
         rows.append([i + 1, f"{f:.6g}", "rigid", f"{gm:.6g}", "", "", "", "", "", ""])
     # an effective mass below 1e-9 of its column's largest is round-off (a symmetric car's

@@ -87,12 +87,12 @@ class LayupMaterials:
                                          materials=materials), materials=materials)
         qbar["core"] = lam.A / 1e-3
         props = laminaprop(lookup_material(core.material_name, materials))
-        rho = {p.material_name: lookup_material(p.material_name, materials).rho
-               for p in (ply, core)}
-        if any(r is None for r in rho.values()):
+        rho_ply = lookup_material(ply.material_name, materials).rho
+        rho_core = lookup_material(core.material_name, materials).rho
+        if rho_ply is None or rho_core is None:
             raise InputError(f"layup {layup.text!r}: a ply or core material has no density")
         return cls(ply.material_name, core.material_name, qbar, props[4], props[5],
-                   float(rho[ply.material_name]), float(rho[core.material_name]),
+                   float(rho_ply), float(rho_core),
                    ply.thickness_m)
 
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from ...errors import SolverError
 from ...fe.parametric import LinearFamily
@@ -28,7 +29,7 @@ class TwistSolution:
     bays: np.ndarray             # N m / deg
     theta: np.ndarray            # rad, stations in file order
     q: np.ndarray
-    lu: object
+    lu: spla.SuperLU
     dtheta: float
     sign: np.ndarray
     bay_d: np.ndarray

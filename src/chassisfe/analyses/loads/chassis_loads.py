@@ -51,7 +51,7 @@ def solve(chassis: ChassisModel, cases: list[LoadCase]) -> ChassisLoadResponse:
     energy = 0.5 * np.einsum("ij,ij->j", sol.u, K @ sol.u)
     resultant = R.T @ F                                     # (6, n_cases) about the centre
     size = float(np.ptp(model.xyz, axis=0).max())
-    largest = np.array([max((np.linalg.norm(v[:3]) for v in c.loads.values()), default=0.0)
+    largest = np.array([max((float(np.linalg.norm(v[:3])) for v in c.loads.values()), default=0.0)
                         for c in cases])
     largest = np.maximum(largest, 1e-300)
     return ChassisLoadResponse(chassis, list(cases), sol.u, energy,

@@ -126,7 +126,7 @@ def closed_form_rates(vm: VehicleModel, motion_ratios: dict[str, float]):
         roll_rates[corner] = k_roll * k_tyre / (k_roll + k_tyre)
         pos[corner] = c.point("WHEEL_CENTRE")
     k = np.array(list(rates.values()))
-    k_roll = np.array(list(roll_rates.values()))
+    k_rolls = np.array(list(roll_rates.values()))
     p = np.array(list(pos.values())) - cg
     two_pi = 2 * np.pi
     kx = np.sum(k * p[:, 0])
@@ -141,7 +141,7 @@ def closed_form_rates(vm: VehicleModel, motion_ratios: dict[str, float]):
     pitch_i = int(np.flatnonzero(is_pitch)[0]) if is_pitch.any() else 1
     f = np.sqrt(w2) / two_pi
     return ({"heave": float(f[1 - pitch_i]), "pitch": float(f[pitch_i]),
-             "roll": float(np.sqrt(np.sum(k_roll * p[:, 1] ** 2) / ixx) / two_pi)}, rates,
+             "roll": float(np.sqrt(np.sum(k_rolls * p[:, 1] ** 2) / ixx) / two_pi)}, rates,
             roll_rates)
 
 

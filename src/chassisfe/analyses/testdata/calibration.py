@@ -30,6 +30,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy import optimize, stats
+import xarray as xr
 
 from ...errors import InputError
 from ...model.testlog import ChannelMap
@@ -142,7 +143,7 @@ class Calibration:
     message: str
     sigma: float
     dof: float
-    run: object = None               # the recreated run with the fitted values (a Dataset)
+    run: xr.Dataset | None = None    # the recreated run with the fitted values
 
     def summary(self) -> dict:
         return {"parameters": {n: {"nominal": float(p0), "fitted": float(p),

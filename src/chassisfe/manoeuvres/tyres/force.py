@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 from collections import OrderedDict
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -240,6 +241,12 @@ def add_slip_tyres(vm: VehicleMBD, wheels: dict[str, Wheel], tyre: TyreLaw,
     return tyres
 
 
+class TorqueDrive(Protocol):
+    """A wheel torque controller (SpeedDrive, drivers.SlipRatioDrive, a logging wrapper)."""
+
+    def torque(self, mbs, t: float) -> float: ...
+
+
 class SpeedDrive:
     """The controller's state and its torque at time t (module docstring)."""
 
@@ -277,7 +284,7 @@ def couple_drive_to_chassis(vm: VehicleMBD, wheel_loads) -> None:
         sd.AddODE2LoadDependencies(load, chassis)
 
 
-def add_rear_drive(vm: VehicleMBD, wheels: dict[str, Wheel], drive: SpeedDrive,
+def add_rear_drive(vm: VehicleMBD, wheels: dict[str, Wheel], drive: TorqueDrive,
                    driven: tuple[str, ...]) -> list[int]:
     """Half the controller's torque on each driven wheel about its spin axis (forward), the
     sum reacted on the chassis's floating frame; returns the wheels' torque loads. The
