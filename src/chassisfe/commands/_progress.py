@@ -19,8 +19,8 @@ import math
 import time
 
 from rich.markup import escape
-from rich.progress import (BarColumn, Progress, ProgressColumn, TextColumn, TimeElapsedColumn,
-                           TimeRemainingColumn)
+from rich.progress import (BarColumn, Progress, ProgressColumn, TaskID, TextColumn,
+                           TimeElapsedColumn, TimeRemainingColumn)
 from rich.text import Text
 
 from ._common import console
@@ -79,7 +79,7 @@ class BuildDisplay:
 
     def __init__(self, bar: Progress | None = None, indent: str = "  "):
         self.bar, self.indent = bar, indent
-        self.task = None
+        self.task: TaskID | None = None
         self.t0 = time.perf_counter()
         self.stage = 0
 

@@ -17,10 +17,10 @@ from ..io.outdir import staged_output
 from ._common import bounded, console, say, step, user_errors
 
 if TYPE_CHECKING:
-    from ..model.suspension import Suspension
+    from ..model.suspension import Corner, Suspension
 
 
-def _front_pair(suspension: Suspension):
+def _front_pair(suspension: Suspension) -> tuple[Corner, Corner] | None:
     steered = [c for c in suspension.corners if c.steered]
     left = [c for c in steered if c.side < 0]
     right = [c for c in steered if c.side > 0]

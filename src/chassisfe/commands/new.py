@@ -42,8 +42,13 @@ def register(app: typer.Typer) -> None:
                                  file=str(folder), field="FOLDER")
             read_input(hardpoints, "hardpoint table")   # missing, binary, not UTF-8: one line
             frame, _ = read_frame(nodes, lines, abaqus, units)
-            files = {"abaqus": abaqus} if abaqus is not None else {"nodes": nodes,
-                                                                   "lines": lines}
+            if abaqus is not None:
+                files = {"abaqus": abaqus}
+            elif nodes is not None and lines is not None:
+                files = {"nodes": nodes, "lines": lines}
+            else:                                       # read_frame has refused it already
+                raise InputError("give both --nodes and --lines (or --abaqus)",
+                                 field="--lines" if lines is None else "--nodes")
             with step(f"writing {folder}"), staged_output(folder) as stage:
                 made = write_starter(stage, folder.name, frame, files, units.strip().lower(),
                                      hardpoints)

@@ -20,10 +20,16 @@ Abaqus n1 direction), e3 = e1 x e2. Bending about e3 (EI33) moves along e2.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .blocks import dense_to_coo
 from .dofs import node_dofs
+
+if TYPE_CHECKING:
+    from ..model.frame import Member
 
 _G4_X, _G4_W = np.polynomial.legendre.leggauss(4)
 
@@ -178,6 +184,11 @@ class BeamBlock:
     Property arrays have shape (ne,): E, G, rho (Pa, Pa, kg/m^3), A, I22, I33, J (m^2, m^4),
     k (shear factor), Ip (polar moment of area for rotary inertia, m^4).
     """
+
+    # the tubes' blocks (fe.mesh.add_members) also carry the members they mesh and each
+    # element's member index (other beam blocks have none: read with hasattr)
+    members: Sequence[Member]
+    member_of: np.ndarray
 
     def __init__(self, name, xyz, nodes, *, E, G, rho, A, I22, I33, J, k, Ip, ref=None,
                  order=1):

@@ -55,7 +55,7 @@ def mode_shares(xyz: np.ndarray, u: np.ndarray, n_slices: int = 14,
     slope)."""
     n_modes = u.shape[2]
     groups = [g for g in _slices(xyz[:, 0], n_slices) if len(g) >= 3]
-    xs, radius, fits, resid = [], [], [], np.zeros(n_modes)
+    x_list, r_list, fits, resid = [], [], [], np.zeros(n_modes)
     for g in groups:
         c = xyz[g].mean(axis=0)
         dy, dz = xyz[g, 1] - c[1], xyz[g, 2] - c[2]
@@ -80,12 +80,12 @@ def mode_shares(xyz: np.ndarray, u: np.ndarray, n_slices: int = 14,
         zp = np.clip(np.nan_to_num(zp), dz.min(), dz.max())
         sol = sol.copy()
         sol[1] = sol[1] - rx * zp       # lateral translation at the pivot
-        xs.append(c[0])
-        radius.append(np.sqrt(np.mean(dy[:, None] ** 2 + (dz[:, None] - zp[None]) ** 2, axis=0)))
+        x_list.append(c[0])
+        r_list.append(np.sqrt(np.mean(dy[:, None] ** 2 + (dz[:, None] - zp[None]) ** 2, axis=0)))
         fits.append(np.vstack([sol, np.full((1, n_modes), n)]))  # last row: weight
     if len(fits) < 3:  # e.g. a single straight tube: no cross-sections to fit
         return np.full((n_modes, len(CATEGORIES)), np.nan)
-    xs, radius = np.array(xs), np.array(radius)
+    xs, radius = np.array(x_list), np.array(r_list)
     F = np.array(fits)                       # (ns, 5, n_modes): tx, ty, tz, rx, count
     w = F[:, 4, 0]
     tx, ty, tz, rx = F[:, 0], F[:, 1], F[:, 2], F[:, 3]
@@ -261,8 +261,8 @@ def classify_on_suspension(xyz: np.ndarray, u: np.ndarray, shares: np.ndarray | 
     (rules 1 and 2 before 3), the shares taken with heave and pitch split about the axles
     (``shares`` without that split are recomputed from ``xyz`` and ``u``); ``carried`` the
     chassis's share of each mode's kinetic energy (rule 1; all of it if not given)."""
-    shares = mode_shares(xyz, u, axle_x=axle_x)
+    split = mode_shares(xyz, u, axle_x=axle_x)
     if carried is not None:
-        shares = with_unsprung(shares, carried)
+        split = with_unsprung(split, carried)
     return [name_mode(row, SUSPENSION_KINDS + ("other",), True, rigid_min=rigid_min)[0]
-            for row in shares]
+            for row in split]

@@ -64,7 +64,7 @@ def add_members(model: FEModel, members, sections, materials, default_material: 
     n_el = options.count(length)
     order = options.order
     ref_member = default_reference((xb - xa) / length[:, None])
-    conns, member_of, refs = [], [], []
+    conns, element_member, refs = [], [], []
     for m, member in enumerate(members):
         n_pts = order * n_el[m] + 1
         t = np.linspace(0.0, 1.0, n_pts)[1:-1]
@@ -74,9 +74,9 @@ def add_members(model: FEModel, members, sections, materials, default_material: 
         chain = np.concatenate([[ia[m]], ids, [ib[m]]])
         for e in range(n_el[m]):
             conns.append(chain[order * e: order * e + order + 1])
-        member_of.extend([m] * n_el[m])
+        element_member.extend([m] * n_el[m])
         refs.append(np.repeat(ref_member[m][None], n_el[m], axis=0))
-    member_of = np.array(member_of)
+    member_of = np.array(element_member)
     props = _element_properties(members, sections, materials, default_material, member_of)
     block = BeamBlock(name, model.xyz, np.array(conns), ref=np.concatenate(refs), order=order,
                       **props)

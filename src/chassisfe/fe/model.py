@@ -16,6 +16,8 @@ class FEModel:
     interior nodes carry labels like ``FB1-FB2:3`` for messages.
     """
 
+    _cache: np.ndarray | None            # xyz of all nodes; None (or absent): to be rebuilt
+
     def __init__(self):
         self._xyz: list[np.ndarray] = []
         self.labels: list[str] = []
@@ -53,9 +55,10 @@ class FEModel:
 
     @property
     def xyz(self) -> np.ndarray:
-        if getattr(self, "_cache", None) is None or len(self._cache) != len(self.labels):
-            self._cache = np.concatenate(self._xyz) if self._xyz else np.zeros((0, 3))
-        return self._cache
+        cache = getattr(self, "_cache", None)
+        if cache is None or len(cache) != len(self.labels):
+            cache = self._cache = np.concatenate(self._xyz) if self._xyz else np.zeros((0, 3))
+        return cache
 
     @property
     def n_nodes(self) -> int:

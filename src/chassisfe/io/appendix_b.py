@@ -66,8 +66,8 @@ def read_nodes(path: str | Path, units: str) -> tuple[list[str], np.ndarray, dic
             raise InputError(f"expected 'x, y, z', got {len(parts)} fields", file=str(path),
                              line=number, field="x, y, z")
         limit = COORDINATE_LIMIT_M / scale      # |x| <= 1 km after unit conversion
-        xyz = [check_number(text, str(path), number, axis, -limit, limit) * scale
-               for axis, text in zip("xyz", parts)]
+        x, y, z = [check_number(text, str(path), number, axis, -limit, limit) * scale
+                   for axis, text in zip("xyz", parts)]
         count += 1
         name = f"{current}{count}"
         if name in sources:        # set A1's node 1 and set A's node 11 are both "A11"
@@ -78,7 +78,7 @@ def read_nodes(path: str | Path, units: str) -> tuple[list[str], np.ndarray, dic
             raise InputError(f"more than {MAX_NODES} nodes", file=str(path), line=number,
                              field="x, y, z")
         names.append(name)
-        coords.append(tuple(xyz))
+        coords.append((x, y, z))
         sources[name] = f"{path}:{number}"
     if not names:
         raise InputError("no nodes", file=str(path))

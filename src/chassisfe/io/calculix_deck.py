@@ -242,6 +242,7 @@ def _section_cards(frame: Frame, m: Member, k: int, materials: dict, n1) -> list
         raise InputError(f"member {m.name} uses unknown section {m.section!r}",
                          file=m.source or None) from None
     mat = materials[m.material or frame.default_material]
+    dims: tuple[float, ...]
     if sec.shape == "tube":
         kind, dims = "PIPE", (sec.dims[0] / 2, sec.dims[1])  # outer radius, wall
     elif sec.shape == "rectangle":
@@ -293,7 +294,8 @@ def _mass_cards(frame: Frame, numbers: dict, first_elem: int, drop_inertia: bool
 
 def _rigid_body_cards(frame: Frame, bodies, numbers: dict, rot: dict) -> list[str]:
     """``*RIGID BODY, NSET=RBk, REF NODE=, ROT NODE=`` over 3+ non-collinear frame nodes."""
-    lines, taken = [], {}
+    lines: list[str] = []
+    taken: dict[str, str] = {}                 # frame node -> the body's REF NODE
     ends = {m.a for m in frame.members} | {m.b for m in frame.members}
     for k, body in enumerate(bodies):
         if body.ref not in rot:
@@ -375,7 +377,7 @@ def _print_set(print_nodes, frame: Frame, refs: dict, numbers: dict, rot: dict) 
 
 
 def _stress_set(members: Iterable[str], elements: dict[str, tuple[int, ...]]) -> list[int]:
-    out = []
+    out: list[int] = []
     for name in members:
         if name not in elements:
             raise InputError(f"stress_members names unknown member {name!r}")

@@ -163,7 +163,8 @@ def parse_dat(text: str) -> DatResults:
     """Eigenvalue tables (the FREQUENCY column in cycles/time) and *NODE PRINT tables of a
     ccx 2.20 ``.dat`` file. Tables of the same time are merged (several print sets)."""
     lines = text.splitlines()
-    freq_steps, by_time = [], {}
+    freq_steps: list[np.ndarray] = []
+    by_time: dict[float, dict] = {}
     i = 0
     while i < len(lines):
         line = lines[i]
@@ -179,8 +180,8 @@ def parse_dat(text: str) -> DatResults:
             continue
         head = _STRESS.match(line)
         if head:
-            i, rows = _stress_rows(lines, i + 1)
-            _at(by_time, _real(head.group(2)))["stresses"].update(rows)
+            i, stresses = _stress_rows(lines, i + 1)
+            _at(by_time, _real(head.group(2)))["stresses"].update(stresses)
             continue
         i += 1
     times = tuple(by_time)
@@ -229,14 +230,16 @@ def _eigen_rows(lines: list[str], i: int) -> tuple[int, list[float]]:
 
 def _node_rows(lines: list[str], i: int) -> tuple[int, dict[int, tuple[float, float, float]]]:
     """Rows ``node v1 v2 v3`` up to the blank line that ends the table."""
-    rows, started = {}, False
+    rows: dict[int, tuple[float, float, float]] = {}
+    started = False
     while i < len(lines):
         parts = lines[i].split()
         if not parts:
             if started:
                 break
         elif parts[0].isdigit() and len(parts) == 4:
-            rows[int(parts[0])] = tuple(_real(p) for p in parts[1:])
+            v1, v2, v3 = (_real(p) for p in parts[1:])
+            rows[int(parts[0])] = (v1, v2, v3)
             started = True
         else:
             break

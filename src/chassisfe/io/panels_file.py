@@ -81,6 +81,8 @@ def _read_sides(frame: Frame, spec: dict, error, name: str):
     """The loft's two polylines (an outline a, b, c, d is the loft from [a, b] to [d, c])."""
     if ("outline" in spec) == ("loft" in spec):
         raise error("give either outline (four nodes) or loft (from, to)", "panels", name)
+    polylines: tuple[tuple[str, ...], ...]
+    sides: tuple[tuple[str, ...], ...]
     if "outline" in spec:
         where = ("outline",)
         outline = _node_list(spec["outline"], error, name, *where)

@@ -55,11 +55,16 @@ def parse_setting(key: str, values: list, file: str, line: int | None,
                   stated: dict) -> None:
     """Check one statement (``values``: its cells, or a YAML value as a list) and add it to
     ``stated`` {axle: {setting: Stated}}; the errors name the file, the line and the key."""
-    axle, what = setting_key(key)
+    parsed = setting_key(key)
+    if parsed is None:                  # the callers pass setting keys only
+        raise InputError("not an axle setting (front.<setting> or rear.<setting>)", file=file,
+                         line=line, field=key)
+    axle, what = parsed
     if what not in SETTINGS:
         raise InputError(f"unknown layout setting {what!r} (known: {', '.join(SETTINGS)}; "
                          "docs/hardpoints.md)", file=file, line=line, field=key)
     values = [v for v in values if str(v).strip() != ""]
+    value: object                       # a word, three floats or a float (Stated)
     if what in WORDS:
         word = str(values[0]).strip().lower() if len(values) == 1 else None
         if word not in WORDS[what]:

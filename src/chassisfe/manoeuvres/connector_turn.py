@@ -254,7 +254,8 @@ def _add_turn_items(vm: VehicleMBD, front) -> dict:
     user.setdefault("turn_path", {})
     gnode = mbs.AddNode(eii.NodePointGround())
     gm = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0))
-    items = {"path": [], "yaw": {}}
+    path: list[int] = []                       # exudyn object numbers
+    yaw: dict[str, tuple[int, int]] = {}       # corner -> (its hold, the upright's node)
     for c in front:
         g = vm.ground[c]
         for k in (0, 1):
@@ -263,15 +264,15 @@ def _add_turn_items(vm: VehicleMBD, front) -> dict:
             def offset(mbs, t, itemNumber, lOffset, c=c, k=k):
                 f = user["turn_path"].get(c)
                 return 0.0 if f is None else f(t)[k]
-            items["path"].append(mbs.AddObject(eii.ObjectConnectorCoordinate(
+            path.append(mbs.AddObject(eii.ObjectConnectorCoordinate(
                 markerNumbers=[gm, mk], offset=0.0, offsetUserFunction=offset,
                 activeConnector=False)))
         _, unode = vm.bodies[f"{c}.UPRIGHT"]
         mu = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=unode, coordinate=5))
         mg = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=g.node, coordinate=5))
-        items["yaw"][c] = (mbs.AddObject(eii.ObjectConnectorCoordinate(
+        yaw[c] = (mbs.AddObject(eii.ObjectConnectorCoordinate(
             markerNumbers=[mu, mg], offset=0.0, activeConnector=False)), unode)
-    return items
+    return {"path": path, "yaw": yaw}
 
 
 def add_steer_offset(vm: VehicleMBD) -> None:

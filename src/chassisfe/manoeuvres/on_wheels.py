@@ -131,6 +131,8 @@ def static_axles(vm: VehicleMBD, record: RunRecord) -> dict:
     of mass's height over the ground ``h`` (m), the wheelbase ``l`` (m), and per axle its
     static load (N, from the settle's ground reactions) and its corners."""
     s = record.settle
+    if s is None:
+        raise ValueError("static_axles: the run has no settled state")
     load = s.vertical_load()
     axle_of = {c.name: c.axle for c in vm.fe.suspension.corners}
     z_ground = float(np.mean([vm.ground[c].xyz[2] for c in vm.corners]))

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import logging
 import time
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
@@ -75,7 +75,9 @@ def _run_phases(vm: VehicleMBD, manoeuvre: Manoeuvre, record: RunRecord, progres
     phases, rec = record.phases, record.recorder
     t_total = phases[-1].t1
     state = {"phase": phases[0].name, "wall": 0.0}
-    solver = exu.MainSolverImplicitSecondOrder()
+    # Any: exudyn's stub declares the solver's methods without self (InitializeSolver(mbs, ss)
+    # is read as two arguments too many)
+    solver: Any = exu.MainSolverImplicitSecondOrder()
     renew = (NewtonMatrixRenewal(solver, manoeuvre.solver.renewal_cost)
              if manoeuvre.solver.renewal_cost is not None else None)
 

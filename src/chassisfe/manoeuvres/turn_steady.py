@@ -12,13 +12,24 @@
 
 from __future__ import annotations
 
+from typing import TypedDict
+
 import numpy as np
 import xarray as xr
 
 SATURATED = 0.99          # friction use counted as the limit (the ``sliding`` event's)
 
 
-def steady_motion(ds: xr.Dataset, window: np.ndarray) -> dict[str, float]:
+class SteadyMotion(TypedDict, total=False):
+    """:func:`steady_motion`'s numbers (NaN without a steady window, and no ``window_s``)."""
+
+    speed_m_per_s: float
+    lateral_acceleration_m_per_s2: float
+    radius_m: float
+    window_s: list[float]                 # its first and last sample (s)
+
+
+def steady_motion(ds: xr.Dataset, window: np.ndarray) -> SteadyMotion:
     """Speed (m/s), lateral acceleration |v x a| / |v| (m/s^2) and radius v^2 / a (m) of the
     chassis centre of mass, averaged over ``window`` (a mask over ``ds.time``); the repeated
     sample at each phase end dropped, the last two samples left out (one-sided gradient)."""
@@ -73,10 +84,10 @@ def switch_contact(ds: xr.Dataset, t_switch: float, t_end: float, mu: float | No
     contact axes, N), the load and |F_xy| / (mu F_z) (``mu`` None: 1), and the peak lateral
     use |F_y| / (mu F_z) from the switch to ``t_end`` (the straight before the turn)."""
     t = ds["time"].values
-    k = np.flatnonzero(np.isclose(t, t_switch))
-    if not len(k):
+    hits = np.flatnonzero(np.isclose(t, t_switch))
+    if not len(hits):
         return {}
-    k = int(k[-1])
+    k = int(hits[-1])
     straight = (t >= t_switch - 1e-9) & (t < t_end - 1e-9)
     straight[:k] = False
     m = mu or 1.0
@@ -85,7 +96,7 @@ def switch_contact(ds: xr.Dataset, t_switch: float, t_end: float, mu: float | No
         fx, fy, fz = (ds[n].sel(corner=c).values for n in ("tyre_fx", "tyre_fy", "tyre_fz"))
         lat = np.abs(fy) / np.maximum(m * fz, 1e-9)
         out[str(c)] = {"fx_n": float(fx[k]), "fy_n": float(fy[k]), "fz_n": float(fz[k]),
-                       "friction_use": float(np.hypot(fx[k], fy[k]) / max(m * fz[k], 1e-9)),
+                       "friction_use": float(np.hypot(fx[k], fy[k]) / max(float(m * fz[k]), 1e-9)),
                        "peak_lateral_use_straight": float(lat[straight].max())
                        if straight.any() else float("nan")}
     return out

@@ -57,7 +57,7 @@ from .runner import Event, Phase, RunRecord, SolverSettings, Variable
 from .on_wheels import WHEEL_NEWTON, ROLLING, contact_variables, prepare_wheels, straight_phases
 from .settle import check_release_time
 from .connector_turn import Kinematics, turn_attributes, turn_summary, turn_variables
-from .turn_steady import saturation, steady_motion, switch_contact
+from .turn_steady import SteadyMotion, saturation, steady_motion, switch_contact
 from .tyres.models import TyreModel
 from ..mbd.vehicle import VehicleMBD
 
@@ -262,7 +262,7 @@ class WheelTurn:
     def steady_window(self, ds: xr.Dataset) -> np.ndarray:
         return ds["time"].values >= self.turn_start + self.steer_time + 0.2
 
-    def chassis_motion(self, ds: xr.Dataset) -> dict[str, float]:
+    def chassis_motion(self, ds: xr.Dataset) -> SteadyMotion:
         """Speed, lateral acceleration and radius of the chassis centre of mass, averaged
         over the steady window (``turn_steady.steady_motion``)."""
         return steady_motion(ds, self.steady_window(ds))

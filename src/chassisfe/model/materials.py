@@ -6,6 +6,7 @@ Densities in the thesis are in kg/mm^3 (Table A.3 steel 7.86e-6 kg/mm^3 = 7860 k
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import TypedDict
 
 from ..errors import InputError
 
@@ -115,11 +116,22 @@ class OrthotropicMaterial:
                              field=f"{self.name}.rho")
 
 
+class SteelAllowables(TypedDict):
+    """An isotropic material's allowables (Pa) and their source, as keyword arguments."""
+
+    yield_strength: float
+    ultimate_strength: float
+    welded_yield: float
+    welded_ultimate: float
+    allowables_source: str
+
+
 #: Formula SAE Rules 2021, F.3.4.2: the properties of any steel for the structural equivalency
 #: calculations, non-welded (continuous material) and welded (joints).
-FSAE_STEEL_ALLOWABLES = dict(yield_strength=305.0 * MPA, ultimate_strength=365.0 * MPA,
-                             welded_yield=180.0 * MPA, welded_ultimate=300.0 * MPA,
-                             allowables_source="Formula SAE Rules 2021, F.3.4.2")
+FSAE_STEEL_ALLOWABLES = SteelAllowables(yield_strength=305.0 * MPA,
+                                        ultimate_strength=365.0 * MPA,
+                                        welded_yield=180.0 * MPA, welded_ultimate=300.0 * MPA,
+                                        allowables_source="Formula SAE Rules 2021, F.3.4.2")
 STEEL = IsotropicMaterial("steel", 204774.283 * MPA, 0.29, 7.86e-6 * KG_PER_MM3,
                           "thesis Table A.3 (4130 steel)", **FSAE_STEEL_ALLOWABLES)
 #: AISI 4130 normalized tubing: the handbook's design values for t <= 0.188 in (Ftu 95 ksi,

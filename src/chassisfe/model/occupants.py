@@ -72,7 +72,8 @@ def composite(masses, centres, inertias=None) -> tuple[float, np.ndarray, np.nda
     own = np.zeros((len(m), 3, 3)) if inertias is None else np.asarray(inertias, float)
     total = float(m.sum())
     centre = (m[:, None] * c).sum(axis=0) / total
-    inertia = sum(parallel_axis(mi, Ii, ci - centre) for mi, Ii, ci in zip(m, own, c))
+    inertia = sum((parallel_axis(mi, Ii, ci - centre) for mi, Ii, ci in zip(m, own, c)),
+                  np.zeros((3, 3)))
     return total, centre, inertia
 
 
@@ -84,7 +85,8 @@ def _vec3(value, field: str, nonnegative: bool = False) -> Vec3:
         raise InputError(f"expected a number or three numbers, got {value!r}", field=field)
     if nonnegative and np.any(v < 0):
         raise InputError(f"must not be negative, got {value!r}", field=field)
-    return tuple(float(x) for x in v)
+    x, y, z = (float(c) for c in v)
+    return x, y, z
 
 
 @dataclass(frozen=True)

@@ -38,7 +38,7 @@ def _velocity_step(ds):
 def pickup_axles(vehicle) -> dict[str, str]:
     """Chassis pickup -> its axle (front, rear): every corner's pickups on frame nodes and off
     them, the rack's mounts front."""
-    out = {}
+    out: dict[str, str] = {}
     suspension = vehicle.suspension
     for c in suspension.corners:
         for node in list(c.chassis_nodes.values()) + list(c.off_frame_points()):
@@ -63,7 +63,7 @@ def plot_all(ds, out: Path, name: str = "", axle_of=None) -> list[Path]:
     An off-frame pickup's elastic displacement is that of the frame node it is anchored to
     (the dataset's ``anchored_pickups``), where the multibody chassis holds it."""
     out = Path(out)
-    files = []
+    files: list[Path] = []
     t = ds["time"].values
     if len(t) < 2:
         return files

@@ -83,9 +83,9 @@ def loads_sections(folder: Path, geo: dict | None) -> list[tuple[str, str]]:
         index = {n: i for i, n in enumerate(geo["frame"]["names"])}
         xyz = np.array(geo["frame"]["xyz"])
         shown = [n for n in nodes if n in index]
-        peak = [max(abs(float(r["max_n"])), abs(float(r["min_n"])))
-                for n in shown for r in env if r["node"] == n]
-        peak = np.array(peak).reshape(len(shown), -1).max(axis=1) if shown else np.zeros(0)
+        peaks = [max(abs(float(r["max_n"])), abs(float(r["min_n"])))
+                 for n in shown for r in env if r["node"] == n]
+        peak = np.array(peaks).reshape(len(shown), -1).max(axis=1) if shown else np.zeros(0)
         p = xyz[[index[n] for n in shown]] * ISO if shown else np.zeros((0, 3))
         f3 = go.Figure([frame_trace(geo), go.Scatter3d(
             x=p[:, 0], y=p[:, 1], z=p[:, 2], mode="markers", text=shown, name="pickups",

@@ -11,6 +11,7 @@ per value, 3-4x faster), and the geometry of a mesh is formatted once for all it
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -88,8 +89,9 @@ def read_vtk(path: Path) -> dict:
     """A legacy ASCII POLYDATA file as written above: ``xyz`` (n, 3), ``lines`` (m, 2),
     ``quads`` (k, 4), ``title``, ``point_vectors`` and ``cell_scalars`` (name -> array)."""
     rows = Path(path).read_text().splitlines()
-    out = {"title": rows[1], "xyz": np.zeros((0, 3)), "lines": np.zeros((0, 2), int),
-           "quads": np.zeros((0, 4), int), "point_vectors": {}, "cell_scalars": {}}
+    out: dict[str, Any] = {"title": rows[1], "xyz": np.zeros((0, 3)),
+                           "lines": np.zeros((0, 2), int), "quads": np.zeros((0, 4), int),
+                           "point_vectors": {}, "cell_scalars": {}}
     i = 4
     while i < len(rows):
         head = rows[i].split()

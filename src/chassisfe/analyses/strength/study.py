@@ -216,7 +216,7 @@ class StrengthResult:
     def critical(self) -> dict[str, dict]:
         """Per member its critical strength case (the lowest reserve factor; over every
         case when there are only stiffness cases)."""
-        out = {}
+        out: dict[str, dict] = {}
         for r in self.rows(stiffness=not self.strength_cases().any()):
             out.setdefault(r["member"], r)
         return out
@@ -342,6 +342,9 @@ def check_panels(vehicle: Vehicle, response: chassis_loads.ChassisLoadResponse,
         out.append(PanelResult(spec.name, lam.layup.text, criterion, block, check, plate))
         if not np.isfinite(check.ply_rf).any():
             skipped.append(f"panel {spec.name} plies ({', '.join(sorted(plies))}: no strengths)")
+        if check.interlaminar_rf is None:       # check_laminate always gives it
+            raise ValueError(f"panel {spec.name}: the laminate check has no interlaminar "
+                             "reserve factors")
         if not np.isfinite(check.interlaminar_rf).any():
             no_ils |= {n for n in plies
                        if not getattr(lookup_material(n, materials), "is_core", False)}

@@ -133,6 +133,8 @@ def turn_inputs(series: dict[str, Series], cmap: ChannelMap, vehicle: Vehicle) -
 def turn_angle(got: LoggedInputs, blend: float = 0.0) -> float:
     """A logged turn's angle (module docstring): the arc over the radius, less ``blend`` / 2
     of it (a connector turn runs angle R / v + blend / 2 s after the steering)."""
+    if got.duration is None or got.radius is None:
+        raise ValueError("turn_angle: the logged inputs are not a turn's (no duration, radius)")
     arc = got.speed * max(got.duration - 0.5 * blend, 0.0)
     return min(ANGLE_MARGIN * arc / abs(got.radius), MAX_ANGLE)
 

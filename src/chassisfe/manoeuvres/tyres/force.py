@@ -216,10 +216,9 @@ class SlipTyres:
         out, get = exu.OutputVariableType, mbs.GetNodeOutput
         F, M = [], []
         for node, (r, z, k, d) in zip(self.nodes, self._wheel_params):
-            f, m = wheel_contact(self.tyre, r, z, k, d,
-                                 *(np.ravel(get(node, var)).tolist() for var in (
-                                     out.Position, out.Velocity, out.RotationMatrix,
-                                     out.AngularVelocity)), v_low=self.v_low)
+            c, v, R, om = (np.ravel(get(node, var)).tolist() for var in (
+                out.Position, out.Velocity, out.RotationMatrix, out.AngularVelocity))
+            f, m = wheel_contact(self.tyre, r, z, k, d, c, v, R, om, v_low=self.v_low)
             F.append(f)
             M.append(m)
         return np.array(F), np.array(M)
@@ -256,7 +255,8 @@ class SpeedDrive:
         self.radius, self.mass = radius, mass
         self.kp = mass * radius / controller.tau
         self.ki = self.kp / controller.integral_time
-        self.t_last, self.e_last, self.integral = None, 0.0, 0.0
+        self.t_last: float | None = None
+        self.e_last, self.integral = 0.0, 0.0
         self.active = False
 
     def speed(self, mbs) -> float:
