@@ -41,6 +41,7 @@ from ..errors import InputError
 from ..fe.beam import BeamBlock
 from ..fe.dofs import DOFS_PER_NODE
 from ..model.connectors import COMPONENTS, Connector
+from ..model.frame import Member
 from ..model.suspension_parts import Parts, suspension_parts
 
 CHASSIS = "CHASSIS"
@@ -169,7 +170,7 @@ def suspension_layout(vm: VehicleModel, parts: list[Parts] | None = None) -> Lay
 
     uf = _Union()
     in_member: set[str] = set()
-    members = {}
+    members: dict[str, list[Member]] = {}
     for p in parts:
         for m in p.members:
             uf.union(m.a, m.b)
@@ -183,7 +184,8 @@ def suspension_layout(vm: VehicleModel, parts: list[Parts] | None = None) -> Lay
         uf.union(n, CHASSIS)
     lone = {n for n in nodes if n not in in_member}
 
-    merged, roots, fixed, alias = set(), {}, [], {}
+    merged, roots, fixed = set(), {}, []
+    alias: dict[str, str] = {}
     for c in connectors:
         if c.type.name != "BEAM":
             continue
@@ -222,10 +224,10 @@ def suspension_layout(vm: VehicleModel, parts: list[Parts] | None = None) -> Lay
         if r != uf.find(CHASSIS):
             groups.setdefault(r, []).append(n)
     bodies, owner = {}, {n: CHASSIS for n in chassis}
-    for root_node, body_nodes in groups.items():
-        name = _body_name(body_nodes, parts)
-        bodies[name] = _mass_properties(name, body_nodes, model, mass, axial)
-        owner.update({n: name for n in body_nodes})
+    for root_node, group_nodes in groups.items():
+        name = _body_name(group_nodes, parts)
+        bodies[name] = _mass_properties(name, group_nodes, model, mass, axial)
+        owner.update({n: name for n in group_nodes})
     for n in nodes:                                 # connector nodes merged into the chassis
         if n not in owner and uf.find(n) == uf.find(CHASSIS):
             owner[n] = CHASSIS
