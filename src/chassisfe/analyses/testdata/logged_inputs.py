@@ -145,6 +145,8 @@ def turn_inputs(series: dict[str, Series], cmap: ChannelMap, vehicle: Vehicle) -
 def turn_angle(got: LoggedInputs, blend: float = 0.0) -> float:
     """A logged turn's angle (module docstring): the arc over the radius, less ``blend`` / 2
     of it (a connector turn runs angle R / v + blend / 2 s after the steering)."""
+    if got.duration is None or got.radius is None:
+        raise ValueError("turn_angle: the logged inputs are not a turn's (no duration, radius)")
     arc = got.speed * max(got.duration - 0.5 * blend, 0.0)
     return min(ANGLE_MARGIN * arc / abs(got.radius), MAX_ANGLE)
 
@@ -225,6 +227,7 @@ def turn_braking_inputs(series: dict[str, Series],
         raise InputError(f"the braking starts at the log's start ({brake.start:.3f} s): no "
                          "turn before it to recreate", file=cmap.file, field="channels")
     turn = skidpad_inputs({n: _before(s, brake.start) for n, s in series.items()}, cmap)
+    assert brake.duration is not None            # braking_inputs gives the braking's length
     yawed = _yawed(r, turn.start, brake.start + brake.duration)
     if yawed > MAX_YAW:
         raise InputError(f"the log yaws {math.degrees(yawed):.0f} deg from the steering's "

@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 from collections import OrderedDict
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -215,10 +216,9 @@ class SlipTyres:
         out, get = exu.OutputVariableType, mbs.GetNodeOutput
         F, M = [], []
         for node, (r, z, k, d) in zip(self.nodes, self._wheel_params):
-            f, m = wheel_contact(self.tyre, r, z, k, d,
-                                 *(np.ravel(get(node, var)).tolist() for var in (
-                                     out.Position, out.Velocity, out.RotationMatrix,
-                                     out.AngularVelocity)), v_low=self.v_low)
+            c, v, R, om = (np.ravel(get(node, var)).tolist() for var in (
+                out.Position, out.Velocity, out.RotationMatrix, out.AngularVelocity))
+            f, m = wheel_contact(self.tyre, r, z, k, d, c, v, R, om, v_low=self.v_low)
             F.append(f)
             M.append(m)
         return np.array(F), np.array(M)
@@ -240,6 +240,12 @@ def add_slip_tyres(vm: VehicleMBD, wheels: dict[str, Wheel], tyre: TyreLaw,
     return tyres
 
 
+class TorqueDrive(Protocol):
+    """A wheel torque controller (SpeedDrive, drivers.SlipRatioDrive, a logging wrapper)."""
+
+    def torque(self, mbs, t: float) -> float: ...
+
+
 class SpeedDrive:
     """The controller's state and its torque at time t (module docstring)."""
 
@@ -249,7 +255,8 @@ class SpeedDrive:
         self.radius, self.mass = radius, mass
         self.kp = mass * radius / controller.tau
         self.ki = self.kp / controller.integral_time
-        self.t_last, self.e_last, self.integral = None, 0.0, 0.0
+        self.t_last: float | None = None
+        self.e_last, self.integral = 0.0, 0.0
         self.active = False
 
     def speed(self, mbs) -> float:
@@ -277,7 +284,7 @@ def couple_drive_to_chassis(vm: VehicleMBD, wheel_loads) -> None:
         sd.AddODE2LoadDependencies(load, chassis)
 
 
-def add_rear_drive(vm: VehicleMBD, wheels: dict[str, Wheel], drive: SpeedDrive,
+def add_rear_drive(vm: VehicleMBD, wheels: dict[str, Wheel], drive: TorqueDrive,
                    driven: tuple[str, ...]) -> list[int]:
     """Half the controller's torque on each driven wheel about its spin axis (forward), the
     sum reacted on the chassis's floating frame; returns the wheels' torque loads. The
