@@ -7,7 +7,9 @@ A run's JSON (``--json OUT``, default ``benchmarks/results/<name>.json``) holds
 - ``conditions``: the date (UTC, start and end), the load average (1, 5, 15 min) before
   and after, the machine's CPU use over the run from /proc/stat (``machine_busy_share``,
   ``steal_share``; ``others_share``: the CPU time not ours, of all cores, over the wall
-  time: what other jobs took), our own CPU time (this process and its children), the CPU
+  time: what other jobs took), our own CPU time (this process and its children; not the
+  workers of an embedded Dask cluster, forked by multiprocessing's fork server, whose CPU
+  ``others_share`` then counts: read a Dask benchmark's task CPU instead), the CPU
   count and model, the Python, exudyn, numpy and scipy versions, the git commit and the
   files under src/ with uncommitted changes at the start (the code measured is the
   working tree, not only the commit);

@@ -28,6 +28,10 @@ _API = {
     "LaunchOptions": ("manoeuvres.launch", "LaunchOptions"),
     "SkidpadOptions": ("manoeuvres.skidpad", "SkidpadOptions"),
     "BrakingInTurnOptions": ("manoeuvres.skidpad", "BrakingInTurnOptions"),
+    # the slip tyre's laws: the contract, the registry a tyres.yaml's ``model:`` picks from
+    "TyreLaw": ("model.tyre_law", "TyreLaw"),
+    "TYRE_LAWS": ("model.tyre_law", "TYRE_LAWS"),
+    "MagicFormulaTyre": ("model.tyre", "MagicFormulaTyre"),
     "bump": ("manoeuvres.bump", "run"),
     "turn": ("manoeuvres.turn", "run"),
     # the design chain: load cases, strength, optimisation
