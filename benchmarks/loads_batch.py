@@ -45,7 +45,7 @@ EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 
 def one_run(vehicle, tasks, n: int, warm: bool, cold: bool) -> dict:
     from chassisfe.analyses.loads import quasi_static
-    from chassisfe.analyses.loads.study import run_batch, start_batch
+    from chassisfe.analyses.loads.batch import run_batch, start_batch
 
     if cold:                                   # the workers inherit the environment
         os.environ["CHASSISFE_CACHE_DIR"] = tempfile.mkdtemp(prefix="loads-batch-cache-")
@@ -113,7 +113,8 @@ def main(argv: list[str] | None = None) -> None:
                              ("nowarm", args.no_warm)) if on]
     path = json_path(args, "loads_batch", *modes)
 
-    from chassisfe.analyses.loads.study import make_tasks, model_overrides, run_batch
+    from chassisfe.analyses.loads.batch import run_batch
+    from chassisfe.analyses.loads.tasks import make_tasks, model_overrides
     from chassisfe.fe.mesh import MeshOptions
     from chassisfe.io.vehicle_folder import load_vehicle
 

@@ -1,4 +1,4 @@
-"""The loads batch on Dask (issue 28 item 5, analyses/loads/study.py): the workers warmed while
+"""The loads batch on Dask (issue 28 item 5, analyses/loads/batch.py): the workers warmed while
 the command works (a task finds exudyn, the manoeuvres and xarray's lazy modules imported), a
 reduced chassis that several tasks share built once per batch (one warm-up build, every task
 a cache hit; without the warm-up the first tasks of both workers build it), and the same
@@ -11,8 +11,8 @@ import pytest
 
 from chassisfe.analyses.cluster import StartingClient
 from chassisfe.analyses.loads import study
-from chassisfe.analyses.loads.study import (CACHE_HIT, CACHE_LOGGER, _CacheHits, _model_key,
-                                            make_tasks, run_batch, start_batch)
+from chassisfe.analyses.loads.batch import CACHE_HIT, CACHE_LOGGER, _CacheHits, _model_key
+from chassisfe.analyses.loads.study import make_tasks, run_batch, start_batch
 from chassisfe.errors import InputError
 from chassisfe.fe.mesh import MeshOptions
 from chassisfe.io.vehicle_folder import load_vehicle

@@ -25,7 +25,7 @@ import pytest
 from cli_runner import run_cli
 from paths import EXAMPLE
 
-from chassisfe.analyses.loads import study as loads
+from chassisfe.analyses.loads import batch as loads_batch, study as loads
 from chassisfe.manoeuvres import registry
 from chassisfe.analyses.cluster import max_workers, parse_scheduler
 from chassisfe.analyses.loads.study import TaskResult, make_tasks
@@ -257,7 +257,7 @@ def test_a_failed_task_writes_the_rest_and_exits_3(tmp_path, monkeypatch):
 def test_a_failed_task_stops_the_refresh_loop_with_exit_3(tmp_path, monkeypatch):
     def batch(vehicle, tasks, n_workers=2, scheduler=None, progress=None):
         return [TaskResult(t, None, "SolverError: the manoeuvre failed") for t in tasks]
-    monkeypatch.setattr(loads, "run_batch", batch)
+    monkeypatch.setattr(loads_batch, "run_batch", batch)     # looked up there by design/esl.py
     out = tmp_path / "out"
     result = run_cli(["optimise", str(EXAMPLE), "--out", str(out), "--refresh-loads",
                       "--refresh-manoeuvres", "bump,skidpad", *OPTIMISE_QUICK], code=3)

@@ -63,7 +63,8 @@ def quiet_distributed() -> None:
 #: preloaded server). Not exudyn: its fast or checked module is chosen per batch before
 #: its first import (``manoeuvres/simulate.choose_exudyn_module``).
 WORKER_PRELOAD = ("scipy.sparse.linalg", "scipy.linalg", "xarray", "pint",
-                  "chassisfe.analyses.loads.study", "chassisfe.analyses.design.optimise")
+                  "chassisfe.analyses.loads.batch", "chassisfe.analyses.loads.study",
+                  "chassisfe.analyses.design.optimise")
 
 
 def local_cluster(workers: int):

@@ -67,7 +67,7 @@ def _once(pairs, option: str) -> dict:
 def parse_sweep(text: str) -> tuple[str, list]:
     """``field=v1,v2,...`` or ``manoeuvre.field=...`` (the options dataclass's field, SI:
     ``speed=8,11,14``, ``bump.height=0.02,0.03``; manoeuvres/registry.py)."""
-    from ..analyses.loads.study import parse_value
+    from ..analyses.loads.tasks import parse_value
 
     key, sep, values = text.partition("=")
     if not sep or not key.strip() or not values.strip():
@@ -76,7 +76,7 @@ def parse_sweep(text: str) -> tuple[str, list]:
 
 
 def parse_set(text: str) -> tuple[str, object]:
-    from ..analyses.loads.study import parse_value
+    from ..analyses.loads.tasks import parse_value
 
     key, sep, value = text.partition("=")
     if not sep or not key.strip() or not value.strip():
@@ -138,7 +138,7 @@ def register(app: typer.Typer) -> None:
         chassis node, the envelope per pickup and the ranking by strain energy. Writes
         loadcases.yaml (the input of the strength and optimisation studies)."""
         from ..analyses.loads import study as loads_analysis
-        from ..analyses.loads.study import check_tasks, make_tasks, model_overrides
+        from ..analyses.loads.tasks import check_tasks, make_tasks, model_overrides
         from ..manoeuvres.simulate import MAX_MODES
         from ..analyses.loads.quasi_static import STEERING
         from ..fe.mesh import MeshOptions

@@ -57,7 +57,7 @@ def register(app: typer.Typer) -> None:
         variant ``optimised`` of OUT/vehicle."""
         from ..analyses.loads import chassis_loads, quasi_static
         from ..analyses.design import esl, optimise
-        from ..analyses.loads.study import check_tasks, make_tasks, model_overrides
+        from ..analyses.loads.tasks import check_tasks, make_tasks, model_overrides
         from ..io.design_file import load_design
         from ..io.loadcases_file import load_loadcases
         from ..io.vehicle_folder import load_vehicle

@@ -13,7 +13,7 @@ method, Struct. Multidisc. Optim. 2011, one outer iteration):
 3. optimise once more, from the hand-made design, under the refreshed cases.
 
 With ``manoeuvres`` (``--refresh-manoeuvres bump,skidpad``) the named manoeuvres
-(``analyses/loads/study.py``) are run as Dask tasks on the hand-made car, their distilled critical
+(``analyses/loads/batch.py``) are run as Dask tasks on the hand-made car, their distilled critical
 instants join the quasi-static cases in step 1, and run again on the optimised car in step 2.
 A manoeuvre's critical instants move in time when the car changes, so its cases are not paired
 one to one: the change is that of the envelope, per pickup node the peak force over the
@@ -33,7 +33,8 @@ import numpy as np
 from ...errors import SolverError
 from ...model.loadcases import LoadCase
 from ...model.vehicle import Vehicle
-from ..loads import study as loads, quasi_static
+from ..loads import batch, quasi_static
+from ..loads.tasks import Task
 from . import optimise
 
 
@@ -83,12 +84,12 @@ class TaskFailed(SolverError):
     would miss its loads); ``chassisfe optimise`` exits with code 3, nothing written."""
 
 
-def manoeuvre_cases(vehicle: Vehicle, tasks: list[loads.Task], workers: int = 2,
+def manoeuvre_cases(vehicle: Vehicle, tasks: list[Task], workers: int = 2,
                     scheduler: str | None = None) -> list[LoadCase]:
-    """The distilled critical instants of ``tasks`` run on Dask (``loads.run_batch``); a
+    """The distilled critical instants of ``tasks`` run on Dask (``batch.run_batch``); a
     task that failed or did not complete stops the loop with its one-line error
     (:class:`TaskFailed`)."""
-    results = loads.run_batch(vehicle, tasks, workers, scheduler)
+    results = batch.run_batch(vehicle, tasks, workers, scheduler)
     for r in results:
         if not r.completed:
             why = r.error if not r.ok else f"did not complete ({r.distilled.summary['stop']})"
@@ -108,7 +109,7 @@ class RefreshResult:
 
 
 def run(vehicle: Vehicle, design, options: optimise.OptimiseOptions,
-        cases: list[LoadCase] | None = None, manoeuvres: list[loads.Task] = (),
+        cases: list[LoadCase] | None = None, manoeuvres: list[Task] = (),
         progress=None) -> RefreshResult:
     """The loop of the module docstring on the quasi-static standard states (``cases``: the
     hand-made car's, when already computed) and the critical instants of ``manoeuvres``;
