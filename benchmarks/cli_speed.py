@@ -5,7 +5,7 @@ and what the command says about its own time.
 - start-up: ``python -c "import chassisfe"`` and ``chassisfe --help`` (best and median of
   ``--startup N`` runs; goal < 0.5 s, issue 28 item 1);
 - ``chassisfe study examples/fsae2012 --out DIR``: the whole command, and its summary.json's
-  ``wall_s`` and ``cpu_s`` by phase (twist, free-free modes, suspension modes, writing);
+  ``wall_s`` and ``cpu_s`` by phase (load, variants, writing, report);
 - ``chassisfe report DIR`` on that folder: the study page's build time and size;
 - ``chassisfe bump examples/fsae2012 --out DIR`` (the whole Table 6.2 bump; ``--no-bump``
   leaves it out) and ``chassisfe report DIR`` on it: the playback page's time and size;
@@ -45,8 +45,11 @@ def _children_cpu() -> float:
 
 def timed(cmd: list[str]) -> dict:
     """Run ``cmd`` (from the repository's root); its wall and CPU time and exit code."""
+    # bytecode cached as on a user's machine: without it every run compiles dask, yaml, ...
+    # anew (1.5-10 s of the study when PYTHONDONTWRITEBYTECODE was set around the benchmark)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     c0, t0 = _children_cpu(), time.perf_counter()
-    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, env=env)
     wall, cpu = time.perf_counter() - t0, _children_cpu() - c0
     if out.returncode != 0:
         print(f"  exit code {out.returncode}: {' '.join(cmd)}\n{out.stderr[-1500:]}",
