@@ -249,7 +249,7 @@ SPECS = {
                    "defaults", "exudyn's default module", bump),
     "bump_speed_baseline": ("`bump_speed.py --baseline SRC`", "the whole Table 6.2 bump at the "
                             "CLI's defaults, and the older tree SRC", "exudyn's default "
-                            "module; the older tree (ce492d2)", bump),
+                            "module; the older tree SRC (named in the JSON's command)", bump),
     "bump_speed_quick": ("`bump_speed.py --quick`", "a 1.5 s ramp + hold bump", "exudyn's "
                          "default module", bump),
     "turn_speed_quick": ("`turn_speed.py --quick`", "turns on three tyres at the CLI's "
@@ -260,11 +260,13 @@ SPECS = {
                    "connector-tyre turn", turn),
     "turn_speed_baseline": ("`turn_speed.py --baseline SRC`", "the whole turns at the CLI's "
                             "defaults, and the older tree SRC interleaved",
-                            "connector-tyre turn; the older tree (ce492d2)", turn),
+                            "connector-tyre turn; the older tree SRC (named in the JSON's "
+                            "command)", turn),
     "critical_speed": ("`critical_speed.py`", "skidpad, braking, launch on the slip tyre at "
                        "the CLI's defaults", "the braking", critical),
     "critical_speed_baseline": ("`critical_speed.py --baseline SRC`", "the same, and the "
-                                "older tree SRC interleaved", "the older tree (ce492d2)",
+                                "older tree SRC interleaved",
+                                "the older tree SRC (named in the JSON's command)",
                                 critical),
     "loads_batch": ("`loads_batch.py`", "`chassisfe loads` Dask batch of 8 bumps (speed "
                     "swept, the CLI's mesh, 20 modes, 1 s ramp, 0.5 s hold), warm workers",
