@@ -170,3 +170,4 @@ def test_the_launch_runs_on_the_new_law_at_its_peak(burckhardt_car):
     w = keep & rec.manoeuvre.steady_window(ds["time"].values)
     fx = ds["tyre_fx"].values[w].sum(axis=1).mean()
     assert fx == pytest.approx(ds.attrs["vehicle_mass_kg"] * a, rel=0.02)
+

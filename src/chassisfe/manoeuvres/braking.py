@@ -33,7 +33,7 @@ from .on_wheels import (ROLLING, acceleration_variables, axle_loads, chassis_acc
                         contact_variables, prepare_wheels, static_axles, straight_phases)
 from .runner import Event, Phase, RunRecord, Variable, peak_pickup_loads
 from .simulate import check_positive
-from .straight_line import SPEED_REACHED, StraightLine, check_fraction
+from .straight_line import TARGET_SHARE, StraightLine, check_fraction
 from .tyres.force import SpeedController, SpeedDrive
 from .wheel_turn import wheel_events
 
@@ -153,7 +153,7 @@ class BrakingOptions(Brakes, StraightLine):
         out.extend(lock_events(ds, self.brake_start, self.lock_slip))
         out.extend(self.approach_events(record))
         decel = self.steady_deceleration(ds)
-        if decel < SPEED_REACHED * self.decel:
+        if decel < TARGET_SHARE * self.decel:
             out.append(Event("deceleration_not_reached", self.brake_start, "car",
                              f"steady deceleration {decel / G:.3f} g, "
                              f"{1 - decel / self.decel:.0%} short of the target "

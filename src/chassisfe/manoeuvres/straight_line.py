@@ -28,9 +28,10 @@ from .tyres.models import SlipTyre
 #: the metadata of a field :meth:`StraightLine.resolve` fills in from the vehicle: not settable
 #: from the command line (``manoeuvres/registry.ManoeuvreSpec.fields``)
 RESOLVED = {"resolved": True}
-#: the approach's speed at the end of the hold below this share of its target is an event
-#: (``speed_not_reached``): what follows runs at another speed than the one asked for
-SPEED_REACHED = 0.95
+#: a target reached below this share is an event (the approach's speed at the end of the
+#: hold: ``speed_not_reached``; braking's deceleration: ``deceleration_not_reached``): what
+#: follows is another manoeuvre than the one asked for
+TARGET_SHARE = 0.95
 
 
 @dataclass(frozen=True)
@@ -104,7 +105,7 @@ class StraightLine(ManoeuvreOptions):
         return self.cruise() / self.ramp_time if inside else 0.0
 
     def approach_events(self, record) -> list[Event]:
-        """``speed_not_reached``: the chassis below :data:`SPEED_REACHED` of the cruise speed
+        """``speed_not_reached``: the chassis below :data:`TARGET_SHARE` of the cruise speed
         at the end of the hold, with the driven (rear) wheels' slip ratio there; nothing if
         the run ended before (its own event says why)."""
         ds = record.dataset
@@ -112,7 +113,7 @@ class StraightLine(ManoeuvreOptions):
         if not len(t) or t[-1] < self.hold_end - 1e-9:
             return []
         v, target = self.straight_speed(ds), self.cruise()
-        if v >= SPEED_REACHED * target:
+        if v >= TARGET_SHARE * target:
             return []
         i = max(int(np.searchsorted(t, self.hold_end - 1e-9)) - 1, 0)
         rear = record.extra.get("axles", {}).get("corners", {}).get("rear", ())
