@@ -14,7 +14,8 @@ from ..model.vehicle import Corner, Vehicle
 from .abaqus_input import read_abaqus
 from .hardpoint_table import corner_points, read_hardpoint_table
 from .plausible import frame_warnings
-from .vehicle_folder import load_frame, load_layout
+from .frame_files import load_frame
+from .vehicle_folder import load_layout
 
 
 def read_frame(nodes: Path | None, lines: Path | None, abaqus: Path | None, units: str,

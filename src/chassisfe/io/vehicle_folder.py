@@ -1,11 +1,12 @@
-"""Load a vehicle folder (``vehicle.yaml`` + Appendix B files) into the model.
+"""Load a vehicle folder (``vehicle.yaml`` and the files it names) into the model.
 
-Every error names the file and the field (and the line where the file has lines).
+vehicle.yaml is checked with io/yaml_doc's readers; the frame's own files are read by
+io/frame_files.py. Every error names the file and the field (and the line where the file has
+lines).
 """
 
 from __future__ import annotations
 
-import csv
 from dataclasses import replace
 from pathlib import Path
 
@@ -13,20 +14,22 @@ from ..errors import InputError
 from ..model.frame import Frame, PointMass
 from ..model.materials import IsotropicMaterial, OrthotropicMaterial, material
 from ..model.occupants import Occupants
-from ..model.sections import BeamSection, decode_tube_key
+from ..model.sections import decode_tube_key
 from ..model.spider import collinear
 from ..model.vehicle import Corner, Station, Variant, Vehicle
-from ..units import length_factor
 from .abaqus_input import read_abaqus
-from .appendix_b import read_lines, read_nodes
+from .frame_files import load_frame, read_sections_table
 from .material_card import load_material_card
 from .occupants_file import load_occupants
 from .plausible import vehicle_warnings
 from .panels_file import variant_panels
 from .suspension_file import load_suspension
 from .tyre_file import load_tyre
-from .yaml_doc import (YamlDoc, _shown, check_number, coordinate, number, read_input, sequence,
-                       text, units as unit_factor)
+from .yaml_doc import (YamlDoc, _shown, coordinate, number, sequence, text,
+                       units as unit_factor)
+
+__all__ = ["load_frame", "load_layout", "load_vehicle", "parse_corners", "parse_stations",
+           "read_sections_table"]
 
 TOP_KEYS = ("name", "description", "units", "nodes", "lines", "sections", "material",
             "materials", "masses", "stations", "corners", "suspension", "occupants", "panels",
@@ -35,141 +38,65 @@ VARIANT_KEYS = ("description", "modulus_scale", "remove_groups", "panels", "node
                 "resize")
 
 
-class _Yaml(YamlDoc):
-    """vehicle.yaml: a YamlDoc whose errors name fields as ``stations[1].left``."""
-
-    def __init__(self, path: Path):
-        super().__init__(read_input(path, "YAML file"), str(path))
-        if not isinstance(self.data, dict):
-            raise InputError("expected a mapping at the top level", file=self.file, line=1)
-
-    def fail(self, message: str, *path) -> InputError:
-        return self.error(tuple(path), message)
+def _document(path: Path) -> YamlDoc:
+    """vehicle.yaml or a --stations file, read by YamlDoc.load; its top level must be a
+    mapping (the message io/tyre_file.py gives too, not mapping()'s "must be a mapping of
+    fields")."""
+    doc = YamlDoc.load(path)
+    if not isinstance(doc.data, dict):
+        raise doc.error((), "expected a mapping at the top level", line=1)
+    return doc
 
 
-def _require(mapping, key, doc: _Yaml, *path):
+# Thin wrappers, not yaml_doc.mapping: vehicle.yaml's messages differ from mapping()'s and
+# the tests assert them. A missing key is the field itself (``stations[0].right: missing``,
+# tests/test_bad_inputs_files.py; mapping(required=) says ``stations[0]: missing field
+# right``); a block reads "expected a mapping, got ..." and "unknown key (known: ...)"
+# (tests/test_manoeuvre_contract.py; the wording of io/tyre_file.py, loadcases_file.py and
+# panels_file.py too); an absent (null) block or list is empty.
+
+def _require(mapping, key, doc: YamlDoc, *path):
     if not isinstance(mapping, dict) or key not in mapping:
-        raise doc.fail("missing", *path, key)
+        raise doc.error((*path, key), "missing")
     return mapping[key]
 
 
-def _fields(doc: _Yaml, value, allowed: tuple[str, ...] | None, *path) -> dict:
+def _fields(doc: YamlDoc, value, allowed: tuple[str, ...] | None, *path) -> dict:
     """``value`` as a mapping whose keys are all in ``allowed`` (unknown keys refused; None:
     any name); an absent (null) block is empty."""
     if value is None:
         return {}
     if not isinstance(value, dict):
-        raise doc.fail(f"expected a mapping, got {_shown(value)}", *path)
+        raise doc.error(path, f"expected a mapping, got {_shown(value)}")
     for key in value:
         if allowed is not None and key not in allowed:
-            raise doc.fail(f"unknown key (known: {', '.join(allowed)})", *path, key)
+            raise doc.error((*path, key), f"unknown key (known: {', '.join(allowed)})")
     return value
 
 
-def _list(doc: _Yaml, value, *path) -> list:
-    """An optional list (absent or null: empty)."""
-    return [] if value is None else sequence(doc, value, tuple(path))
+def _list(doc: YamlDoc, value, *path) -> list:
+    """An optional list (absent or null: empty), else yaml_doc.sequence."""
+    return [] if value is None else sequence(doc, value, path)
 
 
-def _float(doc: _Yaml, value, *path, positive: bool = False) -> float:
-    """A finite number (``positive``: > 0), else the one-line error at ``path``."""
-    return number(doc, value, tuple(path), 0.0 if positive else None, strict=positive)
-
-
-SECTION_LIMIT_M, SECTION_MIN_M = 1.0, 1e-5
-"""Largest and smallest tube or bar dimension of the sections table (m, after unit
-conversion: 1 m and 0.01 mm)."""
-
-
-def read_sections_table(path: Path) -> dict[str, BeamSection]:
-    """``key,shape,dim1,dim2,units`` rows: tube (OD, wall) or rectangle (width, height).
-    ``#`` starts a comment; blank lines are skipped; every error names the file's line."""
-    sections: dict[str, BeamSection] = {}
-    file = str(path)
-    text = read_input(path, "sections table")
-    rows = []
-    for number_, line in enumerate(text.splitlines(), start=1):
-        body = line.split("#")[0]
-        if not body.strip():
-            continue
-        try:
-            cells = next(csv.reader([body]))
-        except csv.Error as e:
-            raise InputError(f"not a CSV row: {e}", file=file, line=number_, field="row") from None
-        rows.append((number_, [c.strip() for c in cells]))
-    if not rows or rows[0][1] != ["key", "shape", "dim1", "dim2", "units"]:
-        raise InputError("header must be key,shape,dim1,dim2,units", file=file,
-                         line=rows[0][0] if rows else 1, field="header")
-    seen: dict[str, int] = {}
-    for number_, cells in rows[1:]:
-        if cells and cells[-1] == "":
-            cells = cells[:-1]
-        if len(cells) != 5:
-            raise InputError(f"expected 5 fields key,shape,dim1,dim2,units, got {len(cells)}",
-                             file=file, line=number_, field="row")
-        key, shape, d1, d2, units = cells
-        if not key or not all(c.isalnum() or c in "_-." for c in key):
-            raise InputError(f"a key is a name of letters, digits, _ - ., got {key!r}",
-                             file=file, line=number_, field="key")
-        if key in seen:
-            raise InputError(f"section {key} given twice (lines {seen[key]} and {number_})",
-                             file=file, line=number_, field="key")
-        seen[key] = number_
-        if shape not in ("tube", "rectangle"):
-            raise InputError(f"shape must be tube or rectangle, got {shape!r}", file=file,
-                             line=number_, field="shape")
-        try:
-            scale = length_factor(units, file=file, field="units")
-        except InputError as exc:
-            raise InputError(exc.detail, file=file, line=number_, field="units") from None
-        a, b = (check_number(d, file, number_, f, SECTION_MIN_M / scale,
-                             SECTION_LIMIT_M / scale) * scale
-                for d, f in ((d1, "dim1"), (d2, "dim2")))
-        try:
-            sections[key] = (BeamSection.tube if shape == "tube" else BeamSection.rectangle)(
-                key, a, b)
-        except InputError as exc:
-            raise InputError(exc.detail, file=file, line=number_, field="dim1/dim2") from None
-    return sections
-
-
-def load_frame(nodes_path: Path, lines_path: Path, units: str, default_material: str = "steel",
-               sections: dict[str, BeamSection] | None = None,
-               masses: tuple[PointMass, ...] = ()) -> Frame:
-    """Read the two Appendix B files into a Frame; section keys decode as in the thesis
-    unless ``sections`` defines them."""
-    names, xyz, sources = read_nodes(nodes_path, units)
-    table = dict(sections or {})
-
-    def known_section(key, file, line):
-        if key not in table:
-            table[key] = decode_tube_key(key, file=file, line=line)
-
-    members = read_lines(lines_path, dict(zip(names, xyz)), known_section)
-    mat = material(default_material, field="material")
-    if not isinstance(mat, IsotropicMaterial):
-        raise InputError(f"tube material {default_material!r} must be isotropic", field="material")
-    mat.check()
-    used = {m.section for m in members}
-    return Frame(tuple(names), xyz, tuple(members), {k: table[k] for k in used},
-                 {mat.name: mat}, mat.name, masses, sources)
-
-
-def _materials(doc: _Yaml) -> dict[str, IsotropicMaterial]:
+def _materials(doc: YamlDoc) -> dict[str, IsotropicMaterial]:
     """User materials: ``materials: {name: {E_gpa, nu, rho_kg_m3}}`` (isotropic)."""
     out = {}
     for name, m in _fields(doc, doc.data.get("materials"), None, "materials").items():
         m = _fields(doc, m, ("E_gpa", "nu", "rho_kg_m3"), "materials", name)
         if m == {}:
-            raise doc.fail("expected a mapping {E_gpa, nu, rho_kg_m3}", "materials", name)
-        values = {key: _float(doc, _require(m, key, doc, "materials", name), "materials",
-                              name, key, positive=key != "nu")
+            raise doc.error(("materials", name), "expected a mapping {E_gpa, nu, rho_kg_m3}")
+        values = {key: number(doc, _require(m, key, doc, "materials", name),
+                              ("materials", name, key), None if key == "nu" else 0.0,
+                              strict=key != "nu")               # E and rho > 0
                   for key in ("E_gpa", "nu", "rho_kg_m3")}
         if not -1.0 < values["nu"] < 0.5:
-            raise doc.fail(f"must lie in (-1, 0.5), got {values['nu']:g}", "materials", name, "nu")
-        for key, top in (("E_gpa", 1e4), ("rho_kg_m3", 1e5)):
+            raise doc.error(("materials", name, "nu"),
+                            f"must lie in (-1, 0.5), got {values['nu']:g}")
+        for key, top in (("E_gpa", 1e4), ("rho_kg_m3", 1e5)):   # not maximum=: nu is checked first
             if values[key] > top:
-                raise doc.fail(f"must be <= {top:g}, got {values[key]:g}", "materials", name, key)
+                raise doc.error(("materials", name, key), f"must be <= {top:g}, got "
+                                f"{values[key]:g}")
         out[str(name)] = IsotropicMaterial(str(name), values["E_gpa"] * 1e9, values["nu"],
                                            values["rho_kg_m3"], f"{doc.file}")
     return out
@@ -179,7 +106,7 @@ ALLOWABLE_KEYS = {"yield_mpa": "yield_strength", "ultimate_mpa": "ultimate_stren
                   "welded_yield_mpa": "welded_yield", "welded_ultimate_mpa": "welded_ultimate"}
 
 
-def _allowables(doc: _Yaml, frame: Frame) -> Frame:
+def _allowables(doc: YamlDoc, frame: Frame) -> Frame:
     """``allowables: {material: {yield_mpa, welded_yield_mpa, ultimate_mpa,
     welded_ultimate_mpa, source}}``: the strengths of a tube material the frame's files do
     not give (an Abaqus deck's *MATERIAL has none), for ``chassisfe strength``."""
@@ -187,19 +114,19 @@ def _allowables(doc: _Yaml, frame: Frame) -> Frame:
     materials = dict(frame.materials)
     for name, spec in given.items():
         if name not in materials or not isinstance(materials[name], IsotropicMaterial):
-            raise doc.fail(f"no tube material {name!r} (the frame has "
-                           f"{', '.join(sorted(materials))})", "allowables", name)
+            raise doc.error(("allowables", name), f"no tube material {name!r} (the frame has "
+                            f"{', '.join(sorted(materials))})")
         spec = _fields(doc, spec, (*ALLOWABLE_KEYS, "source"), "allowables", name)
-        values = {attr: _float(doc, spec[key], "allowables", name, key, positive=True) * 1e6
+        values = {attr: number(doc, spec[key], ("allowables", name, key), 0.0, strict=True) * 1e6
                   for key, attr in ALLOWABLE_KEYS.items() if key in spec}
         if "yield_strength" not in values:
-            raise doc.fail("yield_mpa is required", "allowables", name)
+            raise doc.error(("allowables", name), "yield_mpa is required")
         source = text(doc, spec.get("source", doc.file), ("allowables", name, "source"))
         materials[name] = replace(materials[name], **values, allowables_source=source)
     return frame.replace(materials=materials)
 
 
-def _material_cards(doc: _Yaml, folder: Path, taken) -> dict[str, OrthotropicMaterial]:
+def _material_cards(doc: YamlDoc, folder: Path, taken) -> dict[str, OrthotropicMaterial]:
     """``material_cards: {name: card.yaml}``: ply or core materials from material cards
     (``chassisfe coupons`` writes them; io/material_card.py), known by the key's name to the
     panels (``ply:``, ``core:``) beside the library's."""
@@ -207,27 +134,27 @@ def _material_cards(doc: _Yaml, folder: Path, taken) -> dict[str, OrthotropicMat
     for name, path in _fields(doc, doc.data.get("material_cards"), None,
                               "material_cards").items():
         if str(name) in taken:
-            raise doc.fail(f"{name!r} is also a tube material", "material_cards", name)
+            raise doc.error(("material_cards", name), f"{name!r} is also a tube material")
         card = load_material_card(_file(doc, folder, path, "material_cards", name))
         out[str(name)] = replace(card, name=str(name))
     return out
 
 
-def _check_names(doc: _Yaml, frame: Frame, stations, corners, variant: str) -> None:
+def _check_names(doc: YamlDoc, frame: Frame, stations, corners, variant: str) -> None:
     """A variant's own geometry must still have the stations' and corners' nodes."""
     for s in stations:
         for node in (s.left, s.right):
             if not frame.has_node(node):
-                raise doc.fail(f"variant {variant}: station {s.name} node {node!r} is not in "
-                                "its node file", "variants", variant, "nodes")
+                raise doc.error(("variants", variant, "nodes"), f"variant {variant}: station "
+                                f"{s.name} node {node!r} is not in its node file")
     for c in corners.values():
         for node in c.pickups:
             if not frame.has_node(node):
-                raise doc.fail(f"variant {variant}: pickup {node!r} of corner {c.name} is not "
-                                "in its node file", "variants", variant, "nodes")
+                raise doc.error(("variants", variant, "nodes"), f"variant {variant}: pickup "
+                                f"{node!r} of corner {c.name} is not in its node file")
 
 
-def _occupants(doc: _Yaml, folder: Path, frame: Frame, units: str, frames) -> Occupants:
+def _occupants(doc: YamlDoc, folder: Path, frame: Frame, units: str, frames) -> Occupants:
     """``occupants: occupants.yaml`` (docs/tyres-and-masses.md): the driver and the engine,
     read in the vehicle's units and checked against the frame's nodes (and those of every
     variant with its own geometry, ``frames``: name -> Frame); none if the key is absent."""
@@ -240,25 +167,24 @@ def _occupants(doc: _Yaml, folder: Path, frame: Frame, units: str, frames) -> Oc
         for body in occupants:
             missing = [n for n in body.nodes if not geometry.has_node(n)]
             if missing:
-                raise doc.fail(f"variant {variant}: occupant {body.name} node "
-                               f"{missing[0]!r} is not in its node file", "variants",
-                               variant, "nodes")
+                raise doc.error(("variants", variant, "nodes"), f"variant {variant}: occupant "
+                                f"{body.name} node {missing[0]!r} is not in its node file")
     return occupants
 
 
-def _file(doc: _Yaml, folder: Path, name, *path) -> Path:
+def _file(doc: YamlDoc, folder: Path, name, *path) -> Path:
     """A file named in vehicle.yaml, relative to the folder; it must exist."""
     if not isinstance(name, str) or not name.strip():
         what = "an occupants file" if path[-1] == "occupants" else f"a {path[-1]} file"
-        raise doc.fail(f"must be the name of {what}, got {_shown(name)}", *path)
+        raise doc.error(path, f"must be the name of {what}, got {_shown(name)}")
     if (folder / name).is_dir():
-        raise doc.fail(f"{name!r} is a folder, expected a {path[-1]} file", *path)
+        raise doc.error(path, f"{name!r} is a folder, expected a {path[-1]} file")
     if not (folder / name).is_file():
-        raise doc.fail(f"file {name!r} not found in {folder}", *path)
+        raise doc.error(path, f"file {name!r} not found in {folder}")
     return folder / name
 
 
-def _suspension(doc: _Yaml, folder: Path, frame: Frame, units: str):
+def _suspension(doc: YamlDoc, folder: Path, frame: Frame, units: str):
     """The suspension file resolved against ``frame``'s nodes (None if not named)."""
     name = doc.data.get("suspension")
     if name is None:
@@ -268,7 +194,7 @@ def _suspension(doc: _Yaml, folder: Path, frame: Frame, units: str):
                            [(m.a, m.b) for m in frame.members])
 
 
-def _masses(doc: _Yaml, spec) -> tuple[PointMass, ...]:
+def _masses(doc: YamlDoc, spec) -> tuple[PointMass, ...]:
     masses = []
     for k, m in enumerate(_list(doc, spec.get("masses"), "masses")):
         m = _fields(doc, m, ("name", "node", "mass_kg", "inertia_kgm2"), "masses", k)
@@ -284,14 +210,14 @@ def _masses(doc: _Yaml, spec) -> tuple[PointMass, ...]:
     return tuple(masses)
 
 
-def _names(doc: _Yaml, value, *path) -> tuple[str, ...]:
+def _names(doc: YamlDoc, value, *path) -> tuple[str, ...]:
     """A list of names (node names, groups, panels)."""
     items = _list(doc, value, *path)
     return tuple(text(doc, v, tuple(path) + (i,)) if not isinstance(v, int) or
                  isinstance(v, bool) else str(v) for i, v in enumerate(items))
 
 
-def parse_stations(doc: _Yaml, spec: dict, frame: Frame) -> tuple[Station, ...]:
+def parse_stations(doc: YamlDoc, spec: dict, frame: Frame) -> tuple[Station, ...]:
     """``stations:`` of vehicle.yaml (or of a --stations file): node pairs of the frame."""
     stations = []
     for k, s in enumerate(_list(doc, spec.get("stations"), "stations")):
@@ -300,13 +226,13 @@ def parse_stations(doc: _Yaml, spec: dict, frame: Frame) -> tuple[Station, ...]:
                        for key in ("name", "left", "right")))
         for side in ("left", "right"):
             if not frame.has_node(getattr(st, side)):
-                raise doc.fail(f"station {st.name} names node {getattr(st, side)!r}, "
-                                "not in the node file", "stations", k, side)
+                raise doc.error(("stations", k, side), f"station {st.name} names node "
+                                f"{getattr(st, side)!r}, not in the node file")
         stations.append(st)
     return tuple(stations)
 
 
-def parse_corners(doc: _Yaml, spec: dict, frame: Frame, scale: float) -> dict[str, Corner]:
+def parse_corners(doc: YamlDoc, spec: dict, frame: Frame, scale: float) -> dict[str, Corner]:
     """``corners:`` of vehicle.yaml (or of a --stations file): wheel centres (in ``scale``
     metres per unit) and the chassis pickups of the rigid spider."""
     corners = {}
@@ -316,26 +242,26 @@ def parse_corners(doc: _Yaml, spec: dict, frame: Frame, scale: float) -> dict[st
                          "pickups")
         for p in pickups:
             if not frame.has_node(p):
-                raise doc.fail(f"pickup {p!r} of corner {name} is not a node of the frame",
-                                "corners", name, "pickups")
+                raise doc.error(("corners", name, "pickups"),
+                                f"pickup {p!r} of corner {name} is not a node of the frame")
         if collinear([frame.position(p) for p in pickups]):
-            raise doc.fail(f"corner {name}: its pickups {', '.join(pickups)} lie on one line, "
-                           "so its load spreader (the twist's rigid spider) cannot carry a "
-                           "moment: add a frame node off that line", "corners", name,
-                           "pickups")
+            raise doc.error(("corners", name, "pickups"), f"corner {name}: its pickups "
+                            f"{', '.join(pickups)} lie on one line, so its load spreader (the "
+                            "twist's rigid spider) cannot carry a moment: add a frame node off "
+                            "that line")
         centre = _require(c, "wheel_centre", doc, "corners", name)
         corners[name] = Corner(name, coordinate(doc, centre, ("corners", name, "wheel_centre"),
                                                 scale), pickups)
     return corners
 
 
-def _resize(doc: _Yaml, spec, frame: Frame, sections: dict, variant: str):
+def _resize(doc: YamlDoc, spec, frame: Frame, sections: dict, variant: str):
     """A variant's ``resize: [{group, from (optional), to}]``: new section keys by group."""
     if spec is None:
         return ()
     if not isinstance(spec, list):
-        raise doc.fail(f"expected a list of {{group, to}}, got {spec!r}", "variants", variant,
-                       "resize")
+        raise doc.error(("variants", variant, "resize"),
+                        f"expected a list of {{group, to}}, got {spec!r}")
     groups = {m.group: set() for m in frame.members}
     for m in frame.members:
         groups[m.group].add(m.section)
@@ -347,13 +273,14 @@ def _resize(doc: _Yaml, spec, frame: Frame, sections: dict, variant: str):
         key = str(_require(r, "to", doc, *path))
         old = None if r.get("from") is None else str(r["from"])
         if group not in groups:
-            raise doc.fail(f"no line group {group!r}", *path, "group")
+            raise doc.error((*path, "group"), f"no line group {group!r}")
         if old is not None and old not in groups[group]:
-            raise doc.fail(f"group {group!r} has no member of section {old!r}", *path, "from")
+            raise doc.error((*path, "from"),
+                            f"group {group!r} has no member of section {old!r}")
         try:
             section = sections[key] if key in sections else decode_tube_key(key)
         except InputError as exc:
-            raise doc.fail(exc.detail, *path, "to") from None
+            raise doc.error((*path, "to"), exc.detail) from None
         out.append((group, old, section))
     return tuple(out)
 
@@ -367,7 +294,7 @@ def load_vehicle(folder: str | Path) -> Vehicle:
         raise InputError("vehicle folder not found", file=str(folder))
     if not file.is_file():
         raise InputError("missing vehicle.yaml in the vehicle folder", file=str(file))
-    doc = _Yaml(file)
+    doc = _document(file)
     spec = _fields(doc, doc.data, TOP_KEYS)
     scale = unit_factor(doc, _require(spec, "units", doc))       # units of every coordinate
     units = spec["units"].strip().lower()
@@ -383,19 +310,21 @@ def load_vehicle(folder: str | Path) -> Vehicle:
         try:
             material(default, field="material")
         except InputError as exc:
-            raise doc.fail(exc.detail, "material") from None
+            raise doc.error(("material",), exc.detail) from None
     if spec.get("abaqus") is not None:   # the frame from an Abaqus deck (docs/own-car.md)
         for key in ("nodes", "lines"):
             if spec.get(key) is not None:
-                raise doc.fail("give the frame as abaqus: or as nodes:/lines:, not both", key)
+                raise doc.error((key,),
+                                "give the frame as abaqus: or as nodes:/lines:, not both")
         frame = read_abaqus(_file(doc, folder, spec["abaqus"], "abaqus"), units).frame
         frame = frame.replace(masses=masses)
         # a sections table beside a deck only adds keys for the variants' resize (what
         # chassisfe optimise writes): the deck's *BEAM SECTIONs are its own
         clash = sorted(set(sections) & set(frame.sections))
         if clash:
-            raise doc.fail(f"the table redefines the deck's section {clash[0]!r}: with "
-                           "abaqus: it may only add keys (for a variant's resize)", "sections")
+            raise doc.error(("sections",), f"the table redefines the deck's section "
+                            f"{clash[0]!r}: with abaqus: it may only add keys (for a variant's "
+                            "resize)")
     else:
         for key in ("nodes", "lines"):
             _file(doc, folder, _require(spec, key, doc), key)
@@ -409,8 +338,8 @@ def load_vehicle(folder: str | Path) -> Vehicle:
         frame = frame.replace(materials={**frame.materials, **cards})
     for k, m in enumerate(masses):
         if not frame.has_node(m.node):
-            raise doc.fail(f"mass {m.name!r} names node {m.node!r}, not in the node file",
-                            "masses", k, "node")
+            raise doc.error(("masses", k, "node"),
+                            f"mass {m.name!r} names node {m.node!r}, not in the node file")
     stations = parse_stations(doc, spec, frame)
     corners = parse_corners(doc, spec, frame, scale)
     suspension = _suspension(doc, folder, frame, units)
@@ -437,7 +366,7 @@ def load_vehicle(folder: str | Path) -> Vehicle:
         if "description" in v:
             text(doc, v["description"], ("variants", name, "description"), empty=True)
         specs = variant_panels(geometry or frame, panels, [str(n) for n in names], name,
-                               doc.fail)
+                               lambda message, *path: doc.error(path, message))
         resize = _resize(doc, v.get("resize"), geometry or frame, sections, name)
         variant = Variant(str(name).lower(), str(v.get("description", "")), scale_e,
                           tuple(str(g) for g in groups), specs, geometry, geometry_suspension,
@@ -460,7 +389,7 @@ def load_layout(path: str | Path, frame: Frame) -> tuple[tuple[Station, ...], di
     """A ``--stations FILE`` for a bare frame (docs/own-car.md): the ``stations:`` and
     ``corners:`` blocks of vehicle.yaml, with the ``units:`` of the wheel centres (required
     if corners are given); either block may be left out (then derived)."""
-    doc = _Yaml(Path(path))
+    doc = _document(Path(path))
     spec = _fields(doc, doc.data, LAYOUT_KEYS)
     scale = unit_factor(doc, _require(spec, "units", doc)) if spec.get("corners") else 1.0
     return parse_stations(doc, spec, frame), parse_corners(doc, spec, frame, scale)
