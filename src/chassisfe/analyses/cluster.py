@@ -57,11 +57,12 @@ def quiet_distributed() -> None:
 
 
 #: what the workers of an embedded cluster import before their first task, once, in
-#: multiprocessing's fork server that then forks them: spawned, each worker imported them
-#: anew (7 s of CPU a worker while the command did its own work on the same two cores: a
-#: LocalCluster of 2 ran its first tasks 5.4-10.5 s after its start, 2.5-5.1 s forked from a
-#: preloaded server). Not exudyn: its fast or checked module is chosen per batch before
-#: its first import (``manoeuvres/simulate.choose_exudyn_module``).
+#: multiprocessing's fork server that then forks them. Spawned, each worker imported them
+#: anew (7 s of CPU a worker, while the command did its own work on the same two cores);
+#: forked from the server, a batch's first task waits 0.1-0.5 s and its two workers got 0.81-
+#: 0.92 of a core each (0.64-0.79 with distributed's own list, its packages only;
+#: benchmarks/loads_batch.py). Not exudyn: its fast or checked module is chosen per batch
+#: before its first import (``manoeuvres/simulate.choose_exudyn_module``).
 WORKER_PRELOAD = ("scipy.sparse.linalg", "scipy.linalg", "xarray", "pint",
                   "chassisfe.analyses.loads.batch", "chassisfe.analyses.loads.study",
                   "chassisfe.analyses.design.optimise")
@@ -76,16 +77,20 @@ def local_cluster(workers: int):
     import logging
     import warnings
 
+    import multiprocessing
+
     import dask
     from dask.distributed import LocalCluster
 
-    import multiprocessing
+    # workers forked from a server that imported WORKER_PRELOAD: started here, before
+    # distributed sets its own list (its packages only) and starts it; later clusters of this
+    # process fork from the same server
+    from multiprocessing import forkserver
 
-    # workers forked from a server that imported WORKER_PRELOAD (set before it starts: the
-    # first cluster of a process starts it, later ones fork from it too)
-    multiprocessing.get_context("forkserver").set_forkserver_preload(list(WORKER_PRELOAD))
-    dask.config.set({"distributed.worker.profile.enabled": False,
-                     "distributed.worker.multiprocessing-method": "forkserver"})
+    multiprocessing.get_context("forkserver").set_forkserver_preload(
+        ["distributed", "dask", *WORKER_PRELOAD])
+    forkserver.ensure_running()
+    dask.config.set({"distributed.worker.profile.enabled": False})
     n = check_workers(workers)
     # quiet while it starts: an interrupt then has the nannies log "failed to start" with
     # their tracebacks; a cluster that truly cannot start raises all the same
@@ -95,9 +100,12 @@ def local_cluster(workers: int):
             warnings.filterwarnings("ignore", message="Port .* is already in use")
             # env: this process's environment now, as a spawned worker would see it (a fork
             # server keeps the one it started with; e.g. CHASSISFE_CACHE_DIR set since)
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.CRITICAL,
-                                   env=dict(os.environ))
+            # the fork server for this cluster's workers only (a worker restarted after a
+            # crash is spawned, as is any other cluster of this process)
+            with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
+                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                       dashboard_address=None, silence_logs=logging.CRITICAL,
+                                       env=dict(os.environ))
     except KeyboardInterrupt:
         abandon_cluster()
         raise
