@@ -75,9 +75,9 @@ def local_cluster(workers: int):
     off (the tasks are long pure computation), and no "port 8787 is already in use" when
     another cluster runs (the scheduler's HTTP server then takes any free port)."""
     import logging
-    import warnings
-
     import multiprocessing
+    import warnings
+    from multiprocessing import forkserver
 
     import dask
     from dask.distributed import LocalCluster
@@ -85,8 +85,6 @@ def local_cluster(workers: int):
     # workers forked from a server that imported WORKER_PRELOAD: started here, before
     # distributed sets its own list (its packages only) and starts it; later clusters of this
     # process fork from the same server
-    from multiprocessing import forkserver
-
     multiprocessing.get_context("forkserver").set_forkserver_preload(
         ["distributed", "dask", *WORKER_PRELOAD])
     forkserver.ensure_running()
@@ -98,10 +96,10 @@ def local_cluster(workers: int):
     try:
         with warnings.catch_warnings():
             warnings.filterwarnings("ignore", message="Port .* is already in use")
-            # env: this process's environment now, as a spawned worker would see it (a fork
-            # server keeps the one it started with; e.g. CHASSISFE_CACHE_DIR set since)
             # the fork server for this cluster's workers only (a worker restarted after a
-            # crash is spawned, as is any other cluster of this process)
+            # crash is spawned, as is any other cluster of this process); env: this process's
+            # environment now, as a spawned worker would see it (a fork server keeps the one
+            # it started with: CHASSISFE_CACHE_DIR set since, say)
             with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
                 cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                        dashboard_address=None, silence_logs=logging.CRITICAL,

@@ -4,7 +4,8 @@ for the thesis's comparison), the free-free modes and, with a suspension, the mo
 (Table 5.7: no driver, no engine, 6.1), each timed (wall and CPU of this process).
 
 The variants are independent, so the study runs them side by side on Dask
-(``analyses/cluster.forked_map``), each in a worker that returns its results whole.
+(:func:`study_variants` on ``analyses/cluster.forked_map``), each in a worker that returns
+its results whole.
 """
 
 from __future__ import annotations
@@ -12,10 +13,12 @@ from __future__ import annotations
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from functools import partial
 
 from ..assembly.chassis import build_chassis
 from ..fe.mesh import MeshOptions
 from ..model.vehicle import Vehicle
+from .cluster import forked_map
 from .modal import on_suspension as suspension_modal
 from .modal.free_free import ModalStudy, run_free_free
 from .statics import twist as twist_analysis
@@ -81,3 +84,15 @@ def study_variant(vehicle: Vehicle, n_modes: int, mesh: MeshOptions = MeshOption
             on_suspension = suspension_modal.run(vehicle, n_modes, mesh, occupants=False,
                                                  chassis=chassis)
     return VariantStudy(vehicle.variant, twist, spider, free, on_suspension, wall, cpu)
+
+
+def study_variants(variants: list[Vehicle], n_modes: int, workers: int = 2,
+                   mesh: MeshOptions = MeshOptions()) -> list[VariantStudy]:
+    """:func:`study_variant` of each (in the order given), side by side on ``workers``
+    forked Dask workers (``cluster.forked_map``; 1: in this process), the largest by
+    :func:`expected_cost` first."""
+    order = sorted(range(len(variants)), key=lambda i: expected_cost(variants[i]),
+                   reverse=True)
+    done = forked_map(partial(study_variant, n_modes=n_modes, mesh=mesh),
+                      [variants[i] for i in order], workers)
+    return [done[order.index(i)] for i in range(len(variants))]

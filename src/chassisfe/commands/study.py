@@ -5,7 +5,6 @@ files of report/study.py."""
 from __future__ import annotations
 
 import time
-from functools import partial
 from pathlib import Path
 from typing import Optional
 
@@ -47,11 +46,10 @@ def register(app: typer.Typer) -> None:
     ):
         """Twist distribution and free-free modes of every variant (of a vehicle folder, or of
         a bare frame: base and rigid); report.html, tables."""
-        from ..analyses.cluster import check_workers, forked_map
-        from ..analyses.variant_study import PHASES, expected_cost, study_variant
+        from ..analyses.cluster import check_workers
+        from ..analyses.variant_study import PHASES, study_variants
         from ..errors import InputError
         from ..fe.classify import FREE_FREE_KINDS
-        from ..fe.mesh import MeshOptions
         from ..report.interactive import build_report
         from ..report.study import write_study, write_timings
 
@@ -78,11 +76,7 @@ def register(app: typer.Typer) -> None:
                 "free-free modes"
                 + (", modes on the suspension" if vehicle.suspension is not None else "")
                 + (f", on {n} Dask workers" if n > 1 else ""))
-            order = sorted(range(len(models)), key=lambda i: expected_cost(models[i]),
-                           reverse=True)
-            done = forked_map(partial(study_variant, n_modes=modes, mesh=MeshOptions()),
-                              [models[i] for i in order], workers)
-            results = [done[order.index(i)] for i in range(len(models))]
+            results = study_variants(models, modes, workers)
             say(f"  variants done ({time.perf_counter() - t_variants:.2f} s)")
             # the variants' section as it took (wall) and its CPU in the workers; by phase,
             # each variant's own times summed (phases_s; side by side they overlap in wall)
