@@ -4,7 +4,6 @@
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 from ..errors import InputError
@@ -13,7 +12,7 @@ from ..model.materials import IsotropicMaterial, material
 from ..model.sections import BeamSection, decode_tube_key
 from ..units import length_factor
 from .appendix_b import read_lines, read_nodes
-from .yaml_doc import check_number, read_input
+from .yaml_doc import check_number, csv_rows, read_input
 
 
 SECTION_LIMIT_M, SECTION_MIN_M = 1.0, 1e-5
@@ -26,17 +25,7 @@ def read_sections_table(path: Path) -> dict[str, BeamSection]:
     ``#`` starts a comment; blank lines are skipped; every error names the file's line."""
     sections: dict[str, BeamSection] = {}
     file = str(path)
-    text = read_input(path, "sections table")
-    rows = []
-    for number_, line in enumerate(text.splitlines(), start=1):
-        body = line.split("#")[0]
-        if not body.strip():
-            continue
-        try:
-            cells = next(csv.reader([body]))
-        except csv.Error as e:
-            raise InputError(f"not a CSV row: {e}", file=file, line=number_, field="row") from None
-        rows.append((number_, [c.strip() for c in cells]))
+    rows = csv_rows(read_input(path, "sections table"), file)
     if not rows or rows[0][1] != ["key", "shape", "dim1", "dim2", "units"]:
         raise InputError("header must be key,shape,dim1,dim2,units", file=file,
                          line=rows[0][0] if rows else 1, field="header")

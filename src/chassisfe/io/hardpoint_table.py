@@ -27,7 +27,6 @@ node file).
 
 from __future__ import annotations
 
-import csv
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -40,8 +39,8 @@ from ..model.layouts import CornerLayout
 from ..model.suspension import AXLE_PREFIX, HARDPOINTS, Attachment, hardpoint_name
 from ..units import LENGTH
 from .table_layout import SETTINGS, Stated, parse_setting, setting_key
-from .yaml_doc import (COORDINATE_LIMIT_M, YamlDoc, check_number, coordinate, mapping, number,
-                       read_input, text, units as unit_factor)
+from .yaml_doc import (COORDINATE_LIMIT_M, YamlDoc, check_number, coordinate, csv_rows, mapping,
+                       number, read_input, text, units as unit_factor)
 
 DEFAULT_MAX_OFFSET = 0.025     # m: a pickup farther than this from every tube is refused
 NODE_TOL = 1e-6                # m: a pickup this close to a frame node is that node
@@ -171,17 +170,7 @@ def _add(points: dict, file: str, name: str, xyz, attach: str, line: int, field:
 
 def _csv_table(path: Path) -> HardpointTable:
     file = str(path)
-    text_ = read_input(path, "hardpoint table")
-    rows = []
-    for n, raw in enumerate(text_.splitlines(), start=1):
-        body = raw.split("#")[0]
-        if not body.strip():
-            continue
-        try:
-            cells = [c.strip() for c in next(csv.reader([body]))]
-        except csv.Error as e:
-            raise InputError(f"not a CSV row: {e}", file=file, line=n, field="row") from None
-        rows.append((n, cells))
+    rows = csv_rows(read_input(path, "hardpoint table"), file)
     settings, stated, k = {}, {}, 0
     while k < len(rows) and (rows[k][1][0].lower() in ("units", "max_offset_mm")
                              or _is_setting(rows[k][1][0])):

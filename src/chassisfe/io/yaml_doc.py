@@ -24,6 +24,7 @@ one); ``<<:`` merges work.
 
 from __future__ import annotations
 
+import csv
 import math
 import re
 from pathlib import Path
@@ -90,6 +91,23 @@ def read_input(path: str | Path, what: str = "file", max_mb: float = MAX_INPUT_M
         raise InputError(f"not UTF-8 text: byte 0x{data[e.start]:02x} at line {line}, column "
                          f"{column} (save it as UTF-8)", file=str(path), line=line,
                          field="encoding") from None
+
+
+def csv_rows(text: str, file: str) -> list[tuple[int, list[str]]]:
+    """The rows of a CSV table read by :func:`read_input`: ``#`` starts a comment, blank lines
+    are skipped, cells stripped; (line number, cells) each. A row CSV cannot parse is the
+    one-line InputError naming the file's line."""
+    rows = []
+    for number_, line in enumerate(text.splitlines(), start=1):
+        body = line.split("#")[0]
+        if not body.strip():
+            continue
+        try:
+            cells = next(csv.reader([body]))
+        except csv.Error as e:
+            raise InputError(f"not a CSV row: {e}", file=file, line=number_, field="row") from None
+        rows.append((number_, [c.strip() for c in cells]))
+    return rows
 
 
 def _line_column(data: bytes, offset: int) -> tuple[int, int]:
