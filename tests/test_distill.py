@@ -12,10 +12,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.linalg as sla
 
 from chassis_balance import force_imbalance
 
 from chassisfe.manoeuvres.bump import BumpOptions, run
+from chassisfe.analyses.loads.condensed_solver import CondensedSolver
 from chassisfe.analyses.loads.distill import TOLERANCE, distill
 from chassisfe.analyses.loads.study import Task, make_tasks, run_batch
 from chassisfe.fe.mesh import MeshOptions
@@ -103,6 +105,28 @@ def _moment_about_centre(ds, vm) -> np.ndarray:
         load = ds["occupant_load"].values[:, k]
         M += np.cross(at(x) - com, load[:, :3]) + load[:, 3:]
     return M
+
+
+def test_sparse_inertia_relief_is_the_dense_condensed_system(bump):
+    """The check's static solve and energies, made without the dense K3 (one sparse LU of
+    the uncondensed saddle-point system), are those of the dense condensed system
+    [K3, M R; (M R)^T, 0] formed and factored here, to round-off."""
+    result, d = bump
+    solver = CondensedSolver(result.vehicle_mbd)
+    cm = result.vehicle_mbd.reduction.condensed
+    K3 = cm.K                                         # dense, formed here only
+    Kr = solver.psi.T @ K3 @ solver.psi
+    assert np.abs(Kr - solver.Kr).max() < 1e-12 * np.abs(Kr).max()
+    R = cm.rigid_body_fields(about=cm.centre_of_mass())
+    MR = cm.M @ R
+    lu = sla.lu_factor(np.block([[K3, MR], [MR.T, np.zeros((6, 6))]]))
+    for c in d.cases:
+        F = solver.load_vector(c.case)
+        a = np.linalg.solve(R.T @ MR, R.T @ F)
+        dense = sla.lu_solve(lu, np.concatenate([F - MR @ a, np.zeros(6)]))[:len(F)]
+        sparse = solver.static(c.case)
+        assert np.abs(sparse - dense).max() < 1e-9 * np.abs(dense).max(), c.case.name
+        assert solver.energy(sparse) == pytest.approx(0.5 * dense @ K3 @ dense, rel=1e-9)
 
 
 @pytest.mark.parametrize("which", ["bump", "kerb"])

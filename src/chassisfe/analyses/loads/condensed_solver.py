@@ -1,7 +1,16 @@
 """Inertia relief on the condensed chassis the multibody FFRF body uses
 (``mbd/condensed.py``): the distilled instants' check of the FFRF deformation against the
-equivalent static one (analyses/loads/distill.py, its module docstring), one dense factorisation for
-every case; the FFRF basis and its reduced stiffness."""
+equivalent static one (analyses/loads/distill.py, its module docstring), one sparse
+factorisation for every case; the FFRF basis and its reduced stiffness.
+
+The condensed stiffness K3 = K_tt - K_tr K_rr^-1 K_rt is dense (every node coupled with
+every other, (3n)^2 doubles), so nothing here forms it: the inertia-relief system
+[K3, M R; (M R)^T, 0] [u; l] = [F - M R a; 0] is solved in the FE coordinates before the
+condensation, [K_tt, K_tr, M R; K_rt, K_rr, 0; (M R)^T, 0, 0], where eliminating the unloaded
+rotations q_r gives back the condensed system exactly (static condensation; Guyan, AIAA J. 3,
+1965), and u^T K3 u is u^T (K3 u) by the condensation's sparse product. On the example that
+is one sparse LU of ~7700 unknowns for a dense LU of 3800 and a dense K3 (2.5 s, 115 MB per
+task, bandwidth-bound: two workers slowed each other)."""
 
 from __future__ import annotations
 
@@ -9,6 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from ...fe.coupling import distributing_coupling
 from ...mbd.flexible import nearby_mesh_nodes
@@ -18,26 +29,32 @@ from ...model.loadcases import LoadCase
 
 @dataclass
 class CondensedSolver:
-    """Inertia relief on the condensed chassis the FFRF body uses (dense: K is dense there),
-    one factorisation for every case; the FFRF basis and its reduced stiffness."""
+    """Inertia relief on the condensed chassis the FFRF body uses, one sparse factorisation
+    (module docstring) for every case; the FFRF basis and its reduced stiffness."""
 
     vm: VehicleMBD
-    lu: tuple = None
-    Kr_lu: tuple = None
+    lu: spla.SuperLU | None = None
+    Kr_lu: tuple | None = None
 
     def __post_init__(self):
         cm = self.vm.reduction.condensed
         self.centre = cm.centre_of_mass()
         self.R = cm.rigid_body_fields(about=self.centre)
-        self.M = cm.M.toarray() if hasattr(cm.M, "toarray") else np.asarray(cm.M)
-        MR = self.M @ self.R
-        self.MR = MR
-        k = self.R.shape[1]
-        A = np.block([[cm.K, MR], [MR.T, np.zeros((k, k))]])
-        self.lu = sla.lu_factor(A)
+        self.M = cm.M.tocsr() if sp.issparse(cm.M) else sp.csr_matrix(np.asarray(cm.M))
+        self.MR = np.asarray(self.M @ self.R)
+        self._RtMR = self.R.T @ self.MR
+        c = cm.condensation
+        self._t = c.t
+        n_q, k = c.K_q.shape[0], self.R.shape[1]
+        C = np.zeros((n_q, k))
+        C[c.t] = self.MR                           # the mean-axis condition on translations
+        C = sp.csc_matrix(C)
+        # a saddle-point matrix: SuperLU with its default (partial) pivoting
+        self.lu = spla.splu(sp.bmat([[c.K_q, C], [C.T, None]], format="csc"))
+        self._n = n_q + k
         psi = self.vm.reduction.basis.matrix
         self.psi = psi
-        self.Kr = psi.T @ cm.K @ psi
+        self.Kr = self.vm.reduction.reduced_stiffness()
         self.Kr_lu = sla.cho_factor(0.5 * (self.Kr + self.Kr.T))
         self._moments: dict[str, np.ndarray] = {}
 
@@ -76,9 +93,10 @@ class CondensedSolver:
     def static(self, case: LoadCase, parts=None) -> np.ndarray:
         """Elastic displacement (3n,) by inertia relief, mean-axis."""
         F = self.load_vector(case, parts)
-        a = np.linalg.solve(self.R.T @ self.MR, self.R.T @ F)
-        rhs = np.concatenate([F - self.MR @ a, np.zeros(self.R.shape[1])])
-        return sla.lu_solve(self.lu, rhs)[:len(F)]
+        a = np.linalg.solve(self._RtMR, self.R.T @ F)
+        rhs = np.zeros(self._n)
+        rhs[self._t] = F - self.MR @ a
+        return self.lu.solve(rhs)[self._t]
 
     def basis_static(self, case: LoadCase, parts=None) -> np.ndarray:
         """The static response within the FFRF basis: Psi K_r^-1 Psi^T F."""
@@ -86,7 +104,8 @@ class CondensedSolver:
                                         self.psi.T @ self.load_vector(case, parts))
 
     def energy(self, u: np.ndarray) -> float:
-        return float(0.5 * u @ (self.vm.reduction.condensed.K @ u))
+        """u^T K3 u / 2 (J) by the condensation's sparse product (no dense K3)."""
+        return float(0.5 * u @ self.vm.reduction.condensed.stiffness_product(u))
 
     def relative(self, u: np.ndarray, ref: np.ndarray) -> float:
         return float(np.sqrt(self.energy(u - ref) / max(self.energy(ref), 1e-300)))

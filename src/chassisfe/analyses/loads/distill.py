@@ -180,9 +180,8 @@ def strain_energy(vm: VehicleMBD, q: np.ndarray) -> np.ndarray:
 
 
 def reduced_stiffness(vm: VehicleMBD) -> np.ndarray:
-    red = vm.reduction
-    psi = red.basis.matrix
-    return psi.T @ red.condensed.K @ psi
+    """K_r = Psi^T K3 Psi, the FFRF body's own (``ChassisReduction.reduced_stiffness``)."""
+    return vm.reduction.reduced_stiffness()
 
 
 def axle_twist(vm: VehicleMBD, ds) -> np.ndarray:
