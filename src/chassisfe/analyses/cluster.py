@@ -68,6 +68,18 @@ WORKER_PRELOAD = ("scipy.sparse.linalg", "scipy.linalg", "xarray", "pint",
                   "chassisfe.analyses.design.optimise")
 
 
+#: the embedded cluster's background work cut down. A task is minutes of Python callbacks
+#: under exudyn, and every wake-up of a worker's event loop (its tick monitor every 20 ms,
+#: the system monitor every 0.5 s, the nanny's memory check every 0.1 s) takes the GIL or a
+#: core from it: on 8 loads tasks on 2 workers these settings took 3.8-3.9 s of CPU a task
+#: for 4.1 s, and the batch 17.1-17.3 s for 19.8 s (the statistical profiler is off too)
+QUIET_WORKERS = {"distributed.worker.profile.enabled": False,
+                 "distributed.admin.tick.interval": "1s",
+                 "distributed.admin.tick.limit": "60s",
+                 "distributed.admin.system-monitor.interval": "5s",
+                 "distributed.worker.memory.monitor-interval": "2s"}
+
+
 def local_cluster(workers: int):
     """The embedded Dask cluster (``workers`` processes of one thread each), quiet: no
     dashboard, the workers' logs silenced (a task's failure comes back as its result; an
@@ -88,7 +100,7 @@ def local_cluster(workers: int):
     multiprocessing.get_context("forkserver").set_forkserver_preload(
         ["distributed", "dask", *WORKER_PRELOAD])
     forkserver.ensure_running()
-    dask.config.set({"distributed.worker.profile.enabled": False})
+    dask.config.set(QUIET_WORKERS)
     n = check_workers(workers)
     # quiet while it starts: an interrupt then has the nannies log "failed to start" with
     # their tracebacks; a cluster that truly cannot start raises all the same
