@@ -265,7 +265,7 @@ def _iso(t: MagicFormulaTyre, fz, kappa, alpha, gamma) -> dict:
 def _iso_terms(t: MagicFormulaTyre, fz, kappa, alpha, g, xp) -> dict:
     """The equations of :func:`_iso` on arrays (``xp`` numpy) or on one wheel's floats (``xp``
     :class:`ScalarMath`, fz >= 0 given): one text of the formula for both."""
-    c, L = t.c, t.lam
+    c = L = t._values.__getitem__      # the dict's own lookup: no Python frame per coefficient
     fz0 = t.fz0 * L("LFZO")
     dfz = (fz - fz0) / fz0
     a = xp.tan(alpha)                                       # alpha* (4.E3), V_cx > 0
@@ -321,7 +321,7 @@ def _aligning_moment(t, fz, fz0, dfz, kappa, alpha, a, g, kxk, kya, shy, svy, by
                      fx, fy_prime, fy, xp=np):
     """Mz = -t F'y + Mzr + s Fx (4.E31-4.E49, 4.E71-4.E78): pneumatic trail t, residual
     torque Mzr, both at the slips equivalent to combined slip; F'y = Fy - S_Vy,kappa."""
-    c, L = t.c, t.lam
+    c = L = t._values.__getitem__
     cos_a = xp.cos(alpha)                                   # cos'(alpha) in steady state
     kya_p = _nonzero(kya, xp)
     sht = c("QHZ1") + c("QHZ2") * dfz + (c("QHZ3") + c("QHZ4") * dfz) * g
