@@ -14,9 +14,8 @@ manoeuvres ``manoeuvres/braking.py``, ``manoeuvres/launch.py``, ``manoeuvres/ski
 - :func:`chassis_acceleration`: the chassis centre of mass's velocity and acceleration along
   its heading and across it, from the recorded velocities.
 
-The manoeuvre passes itself: it has ``gravity_time``, ``ramp_start``, ``ramp_time``,
-``hold_time``, ``ramp_step`` and ``tyre``, and ``speed_at(t)`` and ``target_accel(t)`` for the
-speed controller.
+The manoeuvre passes itself: a :class:`SpeedRamp` (``ramp_start``, and ``speed_at(t)`` and
+``target_accel(t)`` for the speed controller) with ``hold_time``, ``ramp_step`` and ``tyre``.
 """
 
 from __future__ import annotations
@@ -50,6 +49,35 @@ def prepare_wheels(vm: VehicleMBD, record: RunRecord, tyre) -> dict:
     record.extra.update(wheels=wheels, mass=vm.total_mass)
     tyre.add(vm, wheels, record)
     return wheels
+
+
+class SpeedRamp:
+    """The approach's schedule every manoeuvre on wheels shares (module docstring): the
+    release from ``gravity_time`` for ``release_time``, then the speed controller's target
+    ramped linearly to ``cruise()`` (m/s; ``speed`` unless the manoeuvre says otherwise)
+    over ``ramp_time`` and held. A mixin of the manoeuvres' frozen dataclasses, which give
+    the three times as fields."""
+
+    speed: float
+    gravity_time: float
+    release_time: float
+    ramp_time: float
+
+    def cruise(self) -> float:
+        """The speed ramped to and held (m/s)."""
+        return self.speed
+
+    @property
+    def ramp_start(self) -> float:
+        """End of the release: the wheels take over and the speed ramp starts."""
+        return self.gravity_time + self.release_time
+
+    def speed_at(self, t: float) -> float:
+        return self.cruise() * min(1.0, max(0.0, (t - self.ramp_start) / self.ramp_time))
+
+    def target_accel(self, t: float) -> float:
+        inside = self.ramp_start < t < self.ramp_start + self.ramp_time
+        return self.cruise() / self.ramp_time if inside else 0.0
 
 
 def straight_phases(m, vm: VehicleMBD, record: RunRecord, rack_at) -> list[Phase]:

@@ -20,7 +20,7 @@ from ..errors import InputError
 from ..model.vehicle import Vehicle
 from ..units import STANDARD_GRAVITY as G
 from .contract import Event, SolverSettings
-from .on_wheels import WHEEL_NEWTON
+from .on_wheels import WHEEL_NEWTON, SpeedRamp
 from .settle import RELEASE_TIME
 from .simulate import ManoeuvreOptions, check_positive
 from .tyres.models import SlipTyre
@@ -35,7 +35,7 @@ TARGET_SHARE = 0.95
 
 
 @dataclass(frozen=True)
-class StraightLine(ManoeuvreOptions):
+class StraightLine(SpeedRamp, ManoeuvreOptions):
     """The shared fields (module docstring); ``tyre`` is resolved from the vehicle
     (:meth:`resolve`), None before; ``newton`` the modified-Newton settings the tyre's
     solver starts from; ``speed_at(t)`` and ``target_accel(t)`` the speed controller's
@@ -86,23 +86,8 @@ class StraightLine(ManoeuvreOptions):
         return self.resolved_tyre().solver(self.newton)
 
     @property
-    def ramp_start(self) -> float:
-        return self.gravity_time + self.release_time
-
-    @property
     def hold_end(self) -> float:
         return self.ramp_start + self.ramp_time + self.hold_time
-
-    def cruise(self) -> float:
-        """The speed ramped to and held (m/s)."""
-        return self.speed
-
-    def speed_at(self, t: float) -> float:
-        return self.cruise() * min(1.0, max(0.0, (t - self.ramp_start) / self.ramp_time))
-
-    def target_accel(self, t: float) -> float:
-        inside = self.ramp_start < t < self.ramp_start + self.ramp_time
-        return self.cruise() / self.ramp_time if inside else 0.0
 
     def approach_events(self, record) -> list[Event]:
         """``speed_not_reached``: the chassis below :data:`TARGET_SHARE` of the cruise speed

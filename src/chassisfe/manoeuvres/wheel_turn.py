@@ -54,7 +54,8 @@ from typing import Literal
 from ..units import STANDARD_GRAVITY
 from .drivers import SteeringGains, YawRateSteering
 from .runner import Event, Phase, RunRecord, SolverSettings, Variable
-from .on_wheels import WHEEL_NEWTON, ROLLING, contact_variables, prepare_wheels, straight_phases
+from .on_wheels import (WHEEL_NEWTON, ROLLING, SpeedRamp, contact_variables, prepare_wheels,
+                        straight_phases)
 from .settle import check_release_time
 from .connector_turn import Kinematics, turn_attributes, turn_summary, turn_variables
 from .turn_steady import SteadyMotion, saturation, steady_motion, switch_contact
@@ -92,7 +93,7 @@ class SteerTable:
 
 
 @dataclass(frozen=True)
-class WheelTurn:
+class WheelTurn(SpeedRamp):
     """Inputs (SI): ``radius`` signed (+ right turn), ``rack_travel`` the Eq. 6.4 input,
     ``steer`` the steering table, ``tyre`` a wheel tyre of ``manoeuvres/tyres/models.py``;
     ``kinematics``
@@ -139,11 +140,6 @@ class WheelTurn:
         return self.speed ** 2 / abs(self.radius)          # Eq. 6.5
 
     @property
-    def ramp_start(self) -> float:
-        """End of the release step: the wheels take over and the speed ramp starts."""
-        return self.gravity_time + self.release_time
-
-    @property
     def turn_start(self) -> float:
         return self.ramp_start + self.ramp_time + self.hold_time
 
@@ -157,14 +153,6 @@ class WheelTurn:
         s = (t - self.turn_start) / self.steer_time if self.steer_time > 0 else float(
             t >= self.turn_start)
         return self.rack_travel * min(1.0, max(0.0, s))
-
-    def speed_at(self, t: float) -> float:
-        """Target straight-line speed: a linear ramp from the end of the release step."""
-        return self.speed * min(1.0, max(0.0, (t - self.ramp_start) / self.ramp_time))
-
-    def target_accel(self, t: float) -> float:
-        inside = self.ramp_start < t < self.ramp_start + self.ramp_time
-        return self.speed / self.ramp_time if inside else 0.0
 
     def wheel_speed(self, side: int, t: float) -> float:
         """Prescribed ground speed (m/s) of a front wheel (``side`` -1 left, +1 right):

@@ -5,38 +5,26 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
-import numpy as np
 
 from ...fe.mesh import MeshOptions
-from ...fe.solvers import ModalResult, solve_modes
+from ...fe.model import FEModel
+from ...fe.solvers import solve_modes
 from ...model.frame import Frame
 from ...model.vehicle import Vehicle
 from ...assembly.chassis import ChassisModel, build_chassis
 from ...fe.classify import FREE_FREE_KINDS, classify, first_of_each, mode_shares
+from .classified import ClassifiedModes
 
 
 @dataclass
-class ModalStudy:
-    """Modes of a chassis with their names (``kind``) and the first of each kind."""
+class ModalStudy(ClassifiedModes):
+    """Free-free modes of a chassis with their names (``kind``) and the first of each kind."""
 
-    name: str
-    variant: str
-    mass_kg: float
-    modes: ModalResult
-    kinds: list[str]
-    shares: np.ndarray
-    first: dict[str, tuple[int, float]]
     chassis: ChassisModel
     timings: dict[str, float] = field(default_factory=dict)
 
-    @property
-    def frequencies_hz(self) -> np.ndarray:
-        return self.modes.frequencies_hz
-
-    def node_translations(self) -> np.ndarray:
-        """(n_nodes, 3, n_modes) translations of every node."""
-        m = self.chassis.model
-        return self.modes.shapes.reshape(m.n_nodes, 6, -1)[:, :3]
+    def fe_model(self) -> FEModel:
+        return self.chassis.model
 
 
 def run_free_free(source: Vehicle | Frame, n_modes: int = 20,

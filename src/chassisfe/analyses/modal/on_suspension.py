@@ -28,7 +28,8 @@ import numpy as np
 from ...assembly.ground import pin_ground
 from ...errors import InputError
 from ...fe.mesh import MeshOptions
-from ...fe.solvers import ModalResult, solve_modes
+from ...fe.model import FEModel
+from ...fe.solvers import solve_modes
 from ...model.vehicle import Vehicle
 from ...kinematics.corner import motion_ratio
 from ..statics.roll_stiffness import heave_rates, twist_rates
@@ -36,17 +37,14 @@ from ...fe.classify import (SUSPENSION_KINDS, first_of_each, mode_shares, name_m
                             with_unsprung)
 from ...assembly.chassis import ChassisModel
 from ...assembly.vehicle import VehicleModel, build_vehicle_model
+from .classified import ClassifiedModes
 
 
 @dataclass
-class SuspensionModalStudy:
-    name: str
-    variant: str
-    mass_kg: float
-    modes: ModalResult
-    kinds: list[str]
-    shares: np.ndarray
-    first: dict[str, tuple[int, float]]
+class SuspensionModalStudy(ClassifiedModes):
+    """Modes of the chassis on its suspension, named, beside the rigid-chassis closed form
+    (module docstring)."""
+
     vehicle_model: VehicleModel
     closed_form_hz: dict[str, float]
     wheel_rates_n_per_m: dict[str, float]
@@ -56,16 +54,11 @@ class SuspensionModalStudy:
     roll: "RollBreakdown | None" = None     # why the roll mode is where it is
 
     @property
-    def frequencies_hz(self):
-        return self.modes.frequencies_hz
-
-    @property
     def chassis(self):
         return self.vehicle_model.chassis
 
-    def node_translations(self):
-        m = self.vehicle_model.model
-        return self.modes.shapes.reshape(m.n_nodes, 6, -1)[:, :3]
+    def fe_model(self) -> FEModel:
+        return self.vehicle_model.model
 
 
 def sprung_properties(vm: VehicleModel):
