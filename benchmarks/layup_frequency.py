@@ -15,11 +15,10 @@ from __future__ import annotations
 
 import os
 import time
-from pathlib import Path
 
 from conditions import Run, json_path, parser
+from semimonocoque import sizing_inputs
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -31,16 +30,10 @@ def main(argv: list[str] | None = None) -> None:
     path = json_path(args, "layup_frequency", "layups_only" if args.layups_only else "")
     run = Run("layup_frequency")
     from chassisfe.analyses.design import frequency_study
-    from chassisfe.analyses.loads import quasi_static
     from chassisfe.analyses.design.sizing import SizingModel
-    from chassisfe.io.design_file import load_design
-    from chassisfe.io.vehicle_folder import load_vehicle
 
     factors = [float(f) for f in args.factors.split(",")]
-    vehicle = load_vehicle(EXAMPLE).with_variant("semimonocoque")
-    design = load_design(EXAMPLE / "design_semimonocoque.yaml", vehicle.frame,
-                         [p.name for p in vehicle.panels])
-    cases = [c.load_case for c in quasi_static.run(vehicle).cases]
+    vehicle, design, cases = sizing_inputs()
     t0 = time.perf_counter()
     model = SizingModel(vehicle, design, cases)
     initial = model.evaluate(model.x0, False, model.panel_c0)

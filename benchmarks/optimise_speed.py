@@ -43,6 +43,7 @@ from pathlib import Path
 
 import numpy as np
 from conditions import Run, json_path, parser
+from semimonocoque import sizing_inputs
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 
@@ -70,14 +71,8 @@ def _layups_models():
     from dataclasses import replace
 
     from chassisfe.analyses.design.sizing import SizingModel
-    from chassisfe.analyses.loads import quasi_static
-    from chassisfe.io.design_file import load_design
-    from chassisfe.io.vehicle_folder import load_vehicle
 
-    vehicle = load_vehicle(EXAMPLE).with_variant("semimonocoque")
-    design = load_design(EXAMPLE / "design_semimonocoque.yaml", vehicle.frame,
-                         [p.name for p in vehicle.panels])
-    cases = [c.load_case for c in quasi_static.run(vehicle).cases]
+    vehicle, design, cases = sizing_inputs()
     t0 = time.perf_counter()
     model = SizingModel(vehicle, design, cases)
     setup = time.perf_counter() - t0
