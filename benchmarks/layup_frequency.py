@@ -20,7 +20,6 @@ from conditions import Run, json_path, parser
 from semimonocoque import sizing_inputs
 
 
-
 def main(argv: list[str] | None = None) -> None:
     ap = parser(__doc__, "layup_frequency")
     ap.add_argument("--factors", default="1.0,1.2",
