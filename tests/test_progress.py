@@ -15,7 +15,7 @@ from rich.progress import Progress
 from chassisfe.analyses.design.optimise import minimise
 from chassisfe.analyses.design.ten_bar import TenBarTruss
 from chassisfe.commands import _progress
-from chassisfe.mbd.vehicle import BUILD_STAGES, BUILT, BuildProgress
+from chassisfe.mbd.build_progress import BUILD_STAGES, BUILT, BuildProgress
 from chassisfe.mbd.cache import CACHED_STAGE
 
 from cli_runner import run_cli

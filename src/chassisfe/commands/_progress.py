@@ -7,7 +7,7 @@ On a terminal the bar is rich's live display; on anything else (a pipe, a file, 
 build's stages are plain lines and the bar prints its last state once, with no cursor
 movement or colour codes (rich leaves them out when the console is not a terminal). ``-q``
 (``console.quiet``) prints none of it. The estimates: the build's from the stages' shares
-measured on the example (``mbd.vehicle.BUILD_STAGES``) scaled by how long the stages so far
+measured on the example (``mbd.build_progress.BUILD_STAGES``) scaled by how long the stages so far
 took against them; an iteration's or evaluation's from the mean time per item so far and the
 items the limit leaves (``--maxiter``, ``--max-evaluations``): an upper bound, as the
 optimiser and the fit usually stop before their limits.
@@ -84,7 +84,7 @@ class BuildDisplay:
         self.stage = 0
 
     def __call__(self, stage: str, done: float, total: float) -> None:
-        from ..mbd.vehicle import BUILT
+        from ..mbd.build_progress import BUILT
 
         elapsed = time.perf_counter() - self.t0
         finished = stage == BUILT

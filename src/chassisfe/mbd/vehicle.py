@@ -38,7 +38,8 @@ from ..model.occupants import Occupants
 from ..model.vehicle import Vehicle
 from .bodies import (CHASSIS, GROUND_NODE_INERTIA, GROUND_NODE_MASS, Layout,
                      suspension_layout)
-from .cache import CACHED_STAGE, cached_vehicle_reduction
+from .build_progress import BuildProgress
+from .cache import cached_vehicle_reduction
 from .condensed import condense_rotations
 from .connectors import (FlexibleMount, MappedConnector, RigidMount, add_connector,
                          add_elastic_root)
@@ -54,7 +55,7 @@ from .occupants import (OccupantBody, add_occupants, checked_occupants, coupling
 # 6.1 in assembly/ground.py); the options and the mode-count rule live in mbd/options.py and
 # are named here too, where older scripts (benchmarks --baseline) import them
 __all__ = ["DOF_NAMES", "TABLE_5_1", "TABLE_6_1", "TABLE_6_2", "TABLE_6_3", "MBDOptions",
-           "VehicleMBD", "GroundNode", "build_vehicle_mbd", "BUILD_STAGES", "BuildProgress",
+           "VehicleMBD", "GroundNode", "build_vehicle_mbd",
            "mode_cutoff_hz", "STEPS_PER_PERIOD", "DEFAULT_CUTOFF_HZ"]
 TABLE_6_2 = ("U3", "UR3")                       # velocity step (U3 = 0)
 TABLE_6_3 = ("U3", "UR3")                       # bump step (U3 prescribed)
@@ -190,59 +191,13 @@ def rotational_pickups(layout: Layout) -> tuple[str, ...]:
     return tuple(dict.fromkeys(out))
 
 
-BUILD_STAGES = {"FE vehicle assembly": 0.35, "occupants": 0.04, "condensation": 0.04,
-                "mode basis": 1.15, "exudyn assembly": 0.50}
-"""The stages of :func:`build_vehicle_mbd` in order, each with its wall time (s) measured on
-the example (default mesh, an empty reduction cache, 2.1 s in all; exudyn's import is part of
-the first): the shares a progress display's first estimate of the remaining time starts
-from. The FE assembly is the vehicle's FE model and the suspension's bodies; the occupants
-their checks on the chassis; the condensation and the mode basis the chassis reduction
-(``mbd/reduction.py``), which a cache hit replaces by :data:`CACHED_STAGE` (0.01 s); the
-exudyn assembly the chassis body, the bodies, occupants, ground nodes and connectors and
-``mbs.Assemble``. A rigid chassis has no mode basis."""
-CACHED_STAGE_S = 0.02
-BUILT = "built"                          #: the last progress call: done == total
-
-
-class BuildProgress:
-    """The build's ``progress(stage, done, total)`` calls: ``stage`` the one starting,
-    ``done`` and ``total`` in expected seconds (:data:`BUILD_STAGES`; a stage not run is
-    dropped from the total, an unplanned one added), and ``(BUILT, total, total)`` at the
-    end."""
-
-    def __init__(self, progress=None):
-        self.progress = progress
-        self.todo = dict(BUILD_STAGES)
-        self.done, self.current = 0.0, 0.0
-
-    def __call__(self, stage: str) -> None:
-        order = list(BUILD_STAGES)
-        if stage in order:                   # the stages before it not run: skipped
-            for earlier in order[:order.index(stage)]:
-                self.todo.pop(earlier, None)
-        if stage == CACHED_STAGE:
-            for replaced in ("condensation", "mode basis"):
-                self.todo.pop(replaced, None)
-        self.done += self.current
-        self.current = self.todo.pop(stage, BUILD_STAGES.get(stage, CACHED_STAGE_S))
-        if self.progress is not None:
-            self.progress(stage, self.done, self.done + self.current + sum(self.todo.values()))
-
-    def finish(self) -> None:
-        self.done += self.current
-        self.current = 0.0
-        self.todo.clear()
-        if self.progress is not None:
-            self.progress(BUILT, self.done, self.done)
-
-
 def build_vehicle_mbd(source: Vehicle | VehicleModel, options: MBDOptions = MBDOptions(),
                       progress=None) -> VehicleMBD:
     """The multibody vehicle built from the FE vehicle model ``source`` (``assembly/vehicle.py``:
     its bodies' masses, its connectors and its bare chassis, which is reduced here); a
     :class:`Vehicle` is assembled first with ``options.mesh`` and ``options.occupants``.
-    ``progress(stage, done, total)``: called as each stage of :data:`BUILD_STAGES` starts
-    and once at the end (:class:`BuildProgress`)."""
+    ``progress(stage, done, total)``: called as each stage of
+    ``mbd.build_progress.BUILD_STAGES`` starts and once at the end (:class:`BuildProgress`)."""
     stages = BuildProgress(progress)
     stages("FE vehicle assembly")
     import exudyn as exu
