@@ -71,8 +71,8 @@ WORKER_PRELOAD = ("scipy.sparse.linalg", "scipy.linalg", "xarray", "pint",
 #: the embedded cluster's background work cut down. A task is minutes of Python callbacks
 #: under exudyn, and every wake-up of a worker's event loop (its tick monitor every 20 ms,
 #: the system monitor every 0.5 s, the nanny's memory check every 0.1 s) takes the GIL or a
-#: core from it: on 8 loads tasks on 2 workers these settings took 3.8-3.9 s of CPU a task
-#: for 4.1 s, and the batch 17.1-17.3 s for 19.8 s (the statistical profiler is off too)
+#: core from it: with these settings each of two workers of benchmarks/loads_batch.py gets
+#: 0.95-0.98 of a core, 0.76-0.93 without (the statistical profiler is off too)
 QUIET_WORKERS = {"distributed.worker.profile.enabled": False,
                  "distributed.admin.tick.interval": "1s",
                  "distributed.admin.tick.limit": "60s",
