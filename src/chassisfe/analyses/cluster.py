@@ -72,7 +72,7 @@ WORKER_PRELOAD = ("scipy.sparse.linalg", "scipy.linalg", "xarray", "pint",
 #: under exudyn, and every wake-up of a worker's event loop (its tick monitor every 20 ms,
 #: the system monitor every 0.5 s, the nanny's memory check every 0.1 s) takes the GIL or a
 #: core from it: with these settings each of two workers of benchmarks/loads_batch.py gets
-#: 0.95-0.98 of a core, 0.76-0.93 without (the statistical profiler is off too)
+#: 0.95-0.98 of a core, 0.81-0.92 before them (its JSON at e860631; the profiler was off)
 QUIET_WORKERS = {"distributed.worker.profile.enabled": False,
                  "distributed.admin.tick.interval": "1s",
                  "distributed.admin.tick.limit": "60s",
