@@ -68,7 +68,7 @@ WORKER_PRELOAD = ("scipy.sparse.linalg", "scipy.linalg", "xarray", "pint",
                   "chassisfe.analyses.design.optimise")
 
 
-#: the embedded cluster's background work cut down. A task is minutes of Python callbacks
+#: the embedded cluster's background work cut down. A task is seconds of Python callbacks
 #: under exudyn, and every wake-up of a worker's event loop (its tick monitor every 20 ms,
 #: the system monitor every 0.5 s, the nanny's memory check every 0.1 s) takes the GIL or a
 #: core from it: with these settings each of two workers of benchmarks/loads_batch.py gets
