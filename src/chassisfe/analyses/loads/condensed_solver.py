@@ -9,8 +9,9 @@ every other, (3n)^2 doubles), so nothing here forms it: the inertia-relief syste
 condensation, [K_tt, K_tr, M R; K_rt, K_rr, 0; (M R)^T, 0, 0], where eliminating the unloaded
 rotations q_r gives back the condensed system exactly (static condensation; Guyan, AIAA J. 3,
 1965), and u^T K3 u is u^T (K3 u) by the condensation's sparse product. On the example that
-is one sparse LU of ~7700 unknowns for a dense LU of 3800 and a dense K3 (2.5 s, 115 MB per
-task, bandwidth-bound: two workers slowed each other)."""
+is one sparse LU of ~7700 unknowns instead of forming the dense K3 (115 MB) and its dense LU
+of 3800: 0.4 s of a distillation instead of 5.8 s, which was bandwidth-bound (two workers
+slowed each other)."""
 
 from __future__ import annotations
 
