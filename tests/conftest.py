@@ -17,6 +17,25 @@ def _own_reduction_cache(tmp_path_factory):
         os.environ["CHASSISFE_CACHE_DIR"] = old
 
 
+@pytest.fixture(scope="session")
+def browser():
+    """One headless Chromium for the report's browser tests (tests/browser_pages.py)."""
+    from browser_pages import FLAGS, SIZES
+    from headless import chromium
+
+    with chromium(*FLAGS, window=SIZES[0]) as driver:
+        yield driver
+
+
+@pytest.fixture(scope="session")
+def report_folders(tmp_path_factory):
+    """The report folders the browser tests open, built once a session
+    (``browser_pages.build_folders``)."""
+    from browser_pages import build_folders
+
+    return build_folders(tmp_path_factory.mktemp("report"))
+
+
 def pytest_collection_modifyitems(config, items):
     # the fast lane (-m "not slow") must not need ccx: every ccx test is also slow
     unmarked = [item.nodeid for item in items

@@ -1,5 +1,5 @@
 """The report page of a correlate folder in a real browser (headless Chromium driven by selenium,
-as tests/test_report_browser.py): the bundled synthetic twist-rig log correlated with a
+as tests/test_report_browser_*.py): the bundled synthetic twist-rig log correlated with a
 calibration; the page loads with no JavaScript error and draws one overlay plot per channel,
 each with the measured curve and the simulations before and after the fit; `chassisfe report`
 rebuilds the same page from the folder."""
