@@ -146,7 +146,8 @@ class YamlDoc:
     (PyYAML would silently keep the last one)."""
 
     def __init__(self, text: str, file: str):
-        self.file, self.lines = file, {}
+        self.file = file
+        self.lines: dict[tuple, int] = {}
         self._constructor = _Loader("")
         try:
             root = yaml.compose(text, Loader=_Loader)
@@ -168,7 +169,8 @@ class YamlDoc:
     def _build(self, node, path: tuple):
         self.lines.setdefault(path, node.start_mark.line + 1)
         if isinstance(node, yaml.MappingNode):
-            out, seen = {}, {}
+            out: dict = {}
+            seen: dict = {}
             for k, v in node.value:
                 if k.tag == _MERGE:  # "<<: *anchor": explicit keys win, no duplicate error
                     for src in (v.value if isinstance(v, yaml.SequenceNode) else [v]):
@@ -280,8 +282,9 @@ def coordinate(doc: YamlDoc, value, path: tuple, factor: float) -> tuple[float, 
     """A point ``[x, y, z]`` in the file's units, returned in m, within the coordinate limit."""
     sequence(doc, value, path, 3)
     limit = COORDINATE_LIMIT_M / factor
-    return tuple(number(doc, v, path + (i,), -limit, maximum=limit) * factor
-                 for i, v in enumerate(value))
+    x, y, z = (number(doc, v, path + (i,), -limit, maximum=limit) * factor
+               for i, v in enumerate(value))
+    return x, y, z
 
 
 def units(doc: YamlDoc, value, path: tuple = ("units",)) -> float:

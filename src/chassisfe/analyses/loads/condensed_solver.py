@@ -15,7 +15,7 @@ slowed each other)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg as sla
@@ -34,11 +34,14 @@ class CondensedSolver:
     (module docstring) for every case; the FFRF basis and its reduced stiffness."""
 
     vm: VehicleMBD
-    lu: spla.SuperLU | None = None
-    Kr_lu: tuple | None = None
+    lu: spla.SuperLU = field(init=False)
+    Kr_lu: tuple = field(init=False)
 
-    def __post_init__(self):
-        cm = self.vm.reduction.condensed
+    def __post_init__(self) -> None:
+        if self.vm.reduction is None:
+            raise ValueError("the condensed solver needs the flexible chassis (a reduction)")
+        self.reduction = self.vm.reduction
+        cm = self.reduction.condensed
         self.centre = cm.centre_of_mass()
         self.R = cm.rigid_body_fields(about=self.centre)
         self.M = cm.M.tocsr() if sp.issparse(cm.M) else sp.csr_matrix(np.asarray(cm.M))
@@ -53,9 +56,8 @@ class CondensedSolver:
         # a saddle-point matrix: SuperLU with its default (partial) pivoting
         self.lu = spla.splu(sp.bmat([[c.K_q, C], [C.T, None]], format="csc"))
         self._n = n_q + k
-        psi = self.vm.reduction.basis.matrix
-        self.psi = psi
-        self.Kr = self.vm.reduction.reduced_stiffness()
+        self.psi = self.reduction.basis.matrix
+        self.Kr = self.reduction.reduced_stiffness()
         self.Kr_lu = sla.cho_factor(0.5 * (self.Kr + self.Kr.T))
         self._moments: dict[str, np.ndarray] = {}
 
@@ -66,7 +68,7 @@ class CondensedSolver:
         position marker); a load on a rigid marker as that marker spreads it, over the node
         and its neighbours ``marker_rings`` elements away with equal weights, through the
         transpose of the marker's (distributing-coupling) kinematics about the node."""
-        cm = self.vm.reduction.condensed
+        cm = self.reduction.condensed
         if parts is None:
             parts = [(n, np.asarray(v, float), len(v) > 3) for n, v in case.loads.items()]
         F = np.zeros(cm.n_dof)
@@ -82,7 +84,7 @@ class CondensedSolver:
     def marker_pattern(self, node: str) -> np.ndarray:
         """(3n, 6) nodal forces of a unit force and moment at ``node`` on its rigid marker."""
         if node not in self._moments:
-            red, cm = self.vm.reduction, self.vm.reduction.condensed
+            red, cm = self.reduction, self.reduction.condensed
             j = cm.labels.index(node)
             ids = nearby_mesh_nodes(red.adjacency, j, self.vm.options.marker_rings)
             G = distributing_coupling(cm.xyz[ids], np.ones(len(ids)), cm.xyz[j])
@@ -106,7 +108,7 @@ class CondensedSolver:
 
     def energy(self, u: np.ndarray) -> float:
         """u^T K3 u / 2 (J) by the condensation's sparse product (no dense K3)."""
-        return float(0.5 * u @ self.vm.reduction.condensed.stiffness_product(u))
+        return float(0.5 * u @ self.reduction.condensed.stiffness_product(u))
 
     def relative(self, u: np.ndarray, ref: np.ndarray) -> float:
         return float(np.sqrt(self.energy(u - ref) / max(self.energy(ref), 1e-300)))

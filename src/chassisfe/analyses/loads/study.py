@@ -17,6 +17,7 @@ names of ``tasks`` and ``batch`` are importable from here as before.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -52,7 +53,7 @@ class LoadsResult:
 
     @property
     def distilled(self) -> list[Distilled]:
-        return [t.distilled for t in self.tasks if t.ok]
+        return [t.distilled for t in self.tasks if t.distilled is not None]
 
     @property
     def failed(self) -> list[TaskResult]:
@@ -100,7 +101,7 @@ class LoadsResult:
 
 
 def run(vehicle: Vehicle, states=STANDARD_STATES, mesh: MeshOptions = MeshOptions(),
-        tasks: list[Task] = (), n_workers: int = 2, scheduler: str | None = None,
+        tasks: Sequence[Task] = (), n_workers: int = 2, scheduler: str | None = None,
         progress=None, steering: str = "held") -> LoadsResult:
     """Quasi-static load cases of ``states`` (the steering ``held`` or ``free``,
     analyses/loads/quasi_static.py), the distilled cases of the manoeuvre ``tasks`` (on Dask,
@@ -143,7 +144,7 @@ def _response(vehicle: Vehicle, mesh: MeshOptions, qs, cases: list[LoadCase],
               done: list[TaskResult], wall: float) -> LoadsResult:
     """The distilled cases added to ``cases`` and the chassis's response to them all."""
     for t in done:
-        if t.ok:
+        if t.distilled is not None:
             cases += [replace(c.case, source={**c.case.source, "label": t.task.label})
                       for c in t.distilled.cases]
     chassis = build_chassis(vehicle, mesh)
