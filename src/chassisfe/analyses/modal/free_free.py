@@ -5,7 +5,6 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
-
 from ...fe.mesh import MeshOptions
 from ...fe.model import FEModel
 from ...fe.solvers import solve_modes
