@@ -29,7 +29,8 @@ multibody vehicle it ran on (``result.vehicle_mbd``), after the run:
    markers on too coarse a mesh, the rack's two mounts at 1 element per member, took
    +-7.8e11 N m, which balanced and gave strength RF 7e-11);
 3. **the balance**: the recorded frame acceleration balances the recorded loads only to the
-   multibody solver's tolerance (~3e-5 of the largest pickup load in force) and leaves out the
+   multibody solver's tolerance (~3e-5 of the larger of the largest pickup load and the car's
+   weight, in force) and leaves out the
    chassis's elastic inertia (up to ~8e-3 in moment); the case takes the rigid-body
    acceleration that balances its loads exactly (``assembly/loads.balanced``, the recorded one
    kept in ``source``), and what that correction took is the recorded unbalance
@@ -77,17 +78,22 @@ TOLERANCE = 0.05            # FFRF vs equivalent static, energy norm
 #: the chassis's elastic inertia, which the rigid frame's Euler equations leave out, up to
 #: ~9e-5 in moment on the examples' default bumps and ~2e-3 on the tests' coarse models (the
 #: off-frame pickups' lost lever was 4.6e-3 before they were recorded under their own names).
-#: A lost or doubled pickup load is far above the force limit.
+#: A lost or doubled pickup load is far above the force limit. The Newton residual is relative
+#: to the system's forces, whose scale is the car's weight, not the instant's largest pickup
+#: load: the limits are shares of the larger of the two (examples/deck_table's bump at
+#: t = 6.19 s, its largest pickup load 191 N, left 0.053 N: 2.8e-4 of that load, 2e-5 of the
+#: car's weight).
 RECORDED_FORCE_LIMIT = 1e-4
 RECORDED_MOMENT_LIMIT = 2e-2
 
 
-def check_recorded_balance(case: LoadCase, before, pickups) -> None:
-    """A recorded case's unbalance within the limits above, or :class:`LoadBalanceError`
+def check_recorded_balance(case: LoadCase, before, pickups, weight_n: float = 0.0) -> None:
+    """A recorded case's unbalance within the limits above, as shares of the larger of its
+    largest pickup load and ``weight_n`` (the car's weight, N), or :class:`LoadBalanceError`
     naming the case (its loads are then not those of one instant: a load lost or doubled)."""
     largest = max((np.linalg.norm(np.asarray(v)[:3]) for n, v in case.loads.items()
                    if n in pickups), default=0.0)
-    scale = before.largest_n / max(largest, 1e-300)
+    scale = before.largest_n / max(largest, weight_n, 1e-300)
     force, moment = before.force_share * scale, before.moment_share * scale
     if force > RECORDED_FORCE_LIMIT or moment > RECORDED_MOMENT_LIMIT:
         raise LoadBalanceError(f"load case {case.name!r}: the recorded loads and the frame's "
@@ -332,10 +338,11 @@ def distill(result: ManoeuvreResult, label: str | None = None, extra_times=(),
     chassis = vm.fe.bare_chassis.model
     centre, M = chassis.centre_of_mass(), chassis.mass()
     pickups = set(str(p) for p in ds["pickup"].values)
+    weight = vm.total_mass * float(np.linalg.norm(vm.options.gravity))
     cases, recorded = [], []
     for case, _ in both:
         case, before = balanced(chassis, case, centre, M)
-        check_recorded_balance(case, before, pickups)
+        check_recorded_balance(case, before, pickups, weight)
         cases.append(case)
         recorded.append(before)
     solver = CondensedSolver(vm)
