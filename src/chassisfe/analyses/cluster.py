@@ -59,10 +59,10 @@ def quiet_distributed() -> None:
 #: what the workers of an embedded cluster import before their first task, once, in
 #: multiprocessing's fork server that then forks them. Spawned, each worker imported them
 #: anew (7 s of CPU a worker, while the command did its own work on the same two cores);
-#: forked from the server, a batch's first task waits 0.1-0.5 s and its two workers got 0.81-
-#: 0.92 of a core each (0.64-0.79 with distributed's own list, its packages only;
-#: benchmarks/loads_batch.py). Not exudyn: its fast or checked module is chosen per batch
-#: before its first import (``manoeuvres/simulate.choose_exudyn_module``).
+#: forked from the server, a batch's first task waits 0.1-0.5 s (benchmarks/loads_batch.py;
+#: the workers' share of a core: :data:`QUIET_WORKERS`). Not exudyn: its fast or checked
+#: module is chosen per batch before its first import
+#: (``manoeuvres/simulate.choose_exudyn_module``).
 WORKER_PRELOAD = ("scipy.sparse.linalg", "scipy.linalg", "xarray", "pint",
                   "chassisfe.analyses.loads.batch", "chassisfe.analyses.loads.study",
                   "chassisfe.analyses.design.optimise")

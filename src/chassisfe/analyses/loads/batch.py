@@ -29,8 +29,12 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
+import xarray as xr
 
 from ...fe.solvers import one_blas_thread
+from ...manoeuvres.simulate import choose_exudyn_module, smallest_step
+from ...mbd.cache import CACHED_STAGE
+from ...mbd.vehicle import build_vehicle_mbd
 from ...model.vehicle import Vehicle
 from ..cluster import StartingClient, quiet_distributed, worker_restarts
 from .distill import distill
@@ -123,8 +127,6 @@ def warm_worker(fast: bool | None = None) -> dict:
 
     t0, c0, at = time.perf_counter(), time.process_time(), time.time()
     cold = _cold()
-    from ...manoeuvres.simulate import choose_exudyn_module
-
     if fast is not None:
         choose_exudyn_module(fast)
     for name in HEAVY_MODULES:
@@ -134,8 +136,6 @@ def warm_worker(fast: bool | None = None) -> dict:
             importlib.import_module(name)
         except ImportError:                # a task reports it as its own error
             pass
-    import xarray as xr
-
     xr.Dataset({"a": ("t", np.zeros(2))}, coords={"t": [0.0, 1.0]}).sel(t=0.0)
     return {"worker": _worker(), "wall_s": time.perf_counter() - t0,
             "cpu_s": time.process_time() - c0, "cold": cold, "started_at": at,
@@ -146,8 +146,6 @@ def _model_key(vehicle: Vehicle, task: Task) -> str | None:
     """What the task's reduced chassis depends on besides the vehicle: its multibody options
     (``manoeuvres/simulate.ManoeuvreSpecBase.model().mbd(step)``), as text; None for a
     manoeuvre whose options have no multibody model."""
-    from ...manoeuvres.simulate import smallest_step
-
     try:
         options = lookup(task.manoeuvre).make(**dict(task.overrides))
         return repr(options.model().mbd(smallest_step(options.resolve(vehicle))))
@@ -160,10 +158,6 @@ def warm_reduction(vehicle: Vehicle, task: Task) -> dict:
     """``task``'s multibody vehicle built once (in a worker) and dropped: its reduced chassis is
     then in the disk cache for every task that shares it. ``built``: it was not there yet;
     an error is returned (the tasks meet it again and report it)."""
-    from ...manoeuvres.simulate import choose_exudyn_module, smallest_step
-    from ...mbd.cache import CACHED_STAGE
-    from ...mbd.vehicle import build_vehicle_mbd
-
     t0, c0, at = time.perf_counter(), time.process_time(), time.time()
     stages: list[str] = []
     try:
