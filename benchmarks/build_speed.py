@@ -11,7 +11,7 @@ built and stored, its pieces timed) and cached (a hit: loaded). exudyn's modules
 before the clock starts (an import is not the build; it is in ``imports_s``). Printed also:
 the cache file's size and how far the hit's basis, frequencies and reduced matrices are from
 the miss's (they should be equal). ``--no-cache`` builds once without the cache. ``--blas``
-adds the reason for one BLAS thread (``fe/solvers.one_blas_thread``): a dense Cholesky of 3687
+adds the reason for one BLAS thread (``fe/blas.one_blas_thread``): a dense Cholesky of 3687
 unknowns on 1 and on 2 OpenBLAS threads, interleaved, best of 3 each, under the run's load
 (on a shared 2-core machine the other core is busy). ``--baseline SRC`` (an older source tree,
 e.g. from ``git archive``) times the cold and cached builds of SRC and of this tree's src,

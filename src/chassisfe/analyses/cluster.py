@@ -26,6 +26,7 @@ from typing import Any
 from urllib.parse import urlsplit
 
 from ..errors import InputError
+from ..fe.blas import single_blas_thread
 
 WORKERS_PER_CORE = 4
 CONNECT_TIMEOUT = 3.0        # s: the TCP probe of a scheduler address
@@ -138,11 +139,21 @@ def forked_map(fn, items: list, workers: int) -> list:
 
     # dask's local scheduler starts independent tasks from the last key in sort order: keys
     # counted down, so the first item starts first (the caller puts the longest first)
-    tasks = [dask.delayed(fn, pure=False)(x, dask_key_name=f"task-{len(items) - i:04d}")
-             for i, x in enumerate(items)]
+    # each item a named leaf, not traversed: dask otherwise walks every argument for dask
+    # objects (a Vehicle's dataclasses: 92k calls, 0.55 s for the study's five) or tokenises it
+    tasks = [dask.delayed(_on_one_blas_thread, pure=False)(
+        fn, dask.delayed(x, name=f"item-{i:04d}", traverse=False),
+        dask_key_name=f"task-{len(items) - i:04d}") for i, x in enumerate(items)]
     with dask.config.set({"multiprocessing.context": "fork"}):
         return list(dask.compute(*tasks, scheduler="processes", num_workers=n,
                                  chunksize=1))
+
+
+def _on_one_blas_thread(fn, x):
+    """``fn(x)`` on one BLAS thread: a forked worker per core inherits the parent's two
+    (the study's variants: 2.78 s on two threads each, 2.30 s on one, warm)."""
+    with single_blas_thread():
+        return fn(x)
 
 
 class StartingClient:

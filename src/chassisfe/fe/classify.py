@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .solvers import one_blas_thread
+from .blas import one_blas_thread
 
 CATEGORIES = ("heave", "pitch", "roll", "lateral", "yaw", "axial", "torsion",
               "lateral_bending", "bending", "local", "unsprung")

@@ -15,9 +15,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
+from .blas import single_blas_thread
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 
 
@@ -285,7 +285,7 @@ class Constraints:
                                    shape=(len(used), Cm.shape[1]))
             # one BLAS thread: this dense many-column solve took 0.34 s instead of 0.04 s
             # on two OpenBLAS threads when the other core was busy (1316 x 1818, a twist model)
-            with threadpool_limits(1, "blas"):
+            with single_blas_thread():
                 X = sp.csc_matrix(lu.solve(Cm[:, used].toarray())) @ select
             gs = lu.solve(rhs)
         T = sp.vstack([sp.identity(len(masters), format="csr"), -X.tocsr()]).tocsr()

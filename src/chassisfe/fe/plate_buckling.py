@@ -53,7 +53,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..errors import InputError
-from .solvers import one_blas_thread
+from .blas import one_blas_thread
 
 
 def mode_stiffness(a: float, b: float, D: np.ndarray, m: np.ndarray, n: np.ndarray,

@@ -15,15 +15,14 @@ kept. The eigensolver gets that factor as its shift-invert operator, so it facto
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from threadpoolctl import threadpool_limits
 
 from ..errors import MechanismError, SolverError
+from .blas import one_blas_thread, single_blas_thread
 from .constraints import Reduction
 from .dofs import DOFS_PER_NODE
 
@@ -38,18 +37,6 @@ def _active(Kr, Mr=None):
     if Mr is not None:
         has |= np.asarray(abs(Mr).sum(axis=1)).ravel() > 0
     return np.flatnonzero(has)
-
-
-def one_blas_thread(fn):
-    """Run ``fn`` with one BLAS thread. Dense factorisations of a few thousand unknowns ran
-    7-10x *slower* on two OpenBLAS threads than on one when the other core was busy (0.46 s
-    against 3-5 s for a 3687 Cholesky on the 2-core machine); one thread costs at most the
-    second core's share when the machine is idle."""
-    @functools.wraps(fn)
-    def wrapper(*args, **kwargs):
-        with threadpool_limits(1, "blas"):
-            return fn(*args, **kwargs)
-    return wrapper
 
 
 def start_vector(n: int) -> np.ndarray:
@@ -218,7 +205,7 @@ def _shift_invert(Ka, Ma, k, sigma, dense_below=300):
     try:
         # one BLAS thread (the factorisation too): ARPACK's small dense steps gain nothing
         # from a second thread, and lose a lot when the other core is busy
-        with threadpool_limits(1, "blas"):
+        with single_blas_thread():
             lu = factor_symmetric(Ka - sigma * Ma)
             opinv = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
             return spla.eigsh(Ka, k=min(k, n - 2), M=Ma, sigma=sigma, which="LM", OPinv=opinv,

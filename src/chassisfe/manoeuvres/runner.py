@@ -30,7 +30,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..errors import UserFunctionError
-from ..fe.solvers import one_blas_thread
+from ..fe.blas import one_blas_thread
 from .contract import Event, Manoeuvre, Phase, RunRecord, SolverSettings, Variable
 from .history import attach_recorder
 from .newton_matrix import NewtonMatrixRenewal

@@ -25,7 +25,8 @@ import scipy.sparse as sp
 from ..errors import SolverError
 from ..fe.dofs import DOFS_PER_NODE
 from ..fe.model import FEModel
-from ..fe.solvers import factor_symmetric, one_blas_thread
+from ..fe.blas import one_blas_thread
+from ..fe.solvers import factor_symmetric
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ import scipy.sparse as sp
 
 from ..fe.dofs import DOFS_PER_NODE
 from ..fe.model import FEModel
-from ..fe.solvers import one_blas_thread
+from ..fe.blas import one_blas_thread
 from ..units import GRAVITY_SAE  # m/s^2, z down (the thesis used 9810 mm/s^2)
 from .condensed import CondensedModel, condense_rotations
 from .modes import ModeBasis, craig_bampton_modes, free_free_modes
@@ -259,7 +259,7 @@ def _skew_mass_products(psi: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.
     return Y.reshape(3 * m, m), Z.reshape(3 * m, 3 * m)
 
 
-@one_blas_thread                                   # dense products: see fe.solvers
+@one_blas_thread                                   # dense products: see fe.blas
 def ffrf_interface(cms, reduction: ChassisReduction):
     """Fill an empty exudyn ``ObjectFFRFreducedOrderInterface`` with what its constructor
     computes from an ``FEMinterface`` (nodes, M, K, basis; exudyn 1.13 ``FEM.py``), the same

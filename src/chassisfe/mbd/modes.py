@@ -37,7 +37,8 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse.linalg as spla
 
-from ..fe.solvers import one_blas_thread, start_vector
+from ..fe.blas import one_blas_thread
+from ..fe.solvers import start_vector
 from .condensed import CondensedModel
 
 N_RIGID = 6
@@ -63,7 +64,7 @@ class ModeBasis:
         return self.matrix.shape[1]
 
 
-@one_blas_thread                                   # dense factors: see fe.solvers
+@one_blas_thread                                   # dense factors: see fe.blas
 def free_free_modes(cm: CondensedModel, n_modes: int) -> ModeBasis:
     """The first ``n_modes`` elastic free-free normal modes of the condensed model."""
     _require_free(cm)

@@ -30,7 +30,7 @@ import scipy.linalg as sla
 
 from ..fe.coupling import distributing_coupling
 from ..fe.model import FEModel
-from ..fe.solvers import one_blas_thread
+from ..fe.blas import one_blas_thread
 from .flexible import ChassisReduction, nearby_mesh_nodes, reduce_chassis
 from .modes import ModeBasis
 
@@ -74,7 +74,7 @@ def coupling_patterns(reduction: ChassisReduction, nodes, weights) -> np.ndarray
     return F
 
 
-@one_blas_thread                                   # dense factors: see fe.solvers
+@one_blas_thread                                   # dense factors: see fe.blas
 def vehicle_reduction(chassis: FEModel, pickups, rotational=(), n_modes: int | None = 20,
                       rings: int = 1, couplings=(), cutoff_hz: float | None = None,
                       marker_forces: bool = False, progress=None) -> ChassisReduction:

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...fe.solvers import one_blas_thread
+from ...fe.blas import one_blas_thread
 from ..cluster import connect, local_cluster, quiet_distributed
 from .sizing import SizingModel
 from .sizing_tubes import x_of

@@ -43,12 +43,12 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from threadpoolctl import threadpool_limits
 
 from ...assembly.chassis import build_chassis
 from ...assembly.loads import body_field, nodal_loads
 from ...errors import InputError, SolverError
 from ...fe.beam import BeamBlock
+from ...fe.blas import single_blas_thread
 from ...fe.classify import FREE_FREE_KINDS, classify, mode_shares
 from ...fe.mesh import MeshOptions
 from ...fe.parametric import LinearFamily, beam_linear_parts, coo_matrix, zeroed
@@ -334,7 +334,7 @@ class SizingModel:
         discrete layups on the panels instead of x's smeared faces (then no gradients)."""
         if panel_c is not None and gradients and len(panel_c):
             raise ValueError("gradients are of the continuous design: no panel_c")
-        with threadpool_limits(1, "blas"):
+        with single_blas_thread():
             return self._evaluate(np.asarray(x, dtype=float), gradients, panel_c)
 
     def _evaluate(self, x, gradients, panel_c=None):

@@ -31,7 +31,7 @@ from typing import Callable
 import numpy as np
 import xarray as xr
 
-from ...fe.solvers import one_blas_thread
+from ...fe.blas import one_blas_thread
 from ...manoeuvres.simulate import choose_exudyn_module, smallest_step
 from ...mbd.cache import CACHED_STAGE
 from ...mbd.vehicle import build_vehicle_mbd
