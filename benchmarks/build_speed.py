@@ -37,7 +37,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from conditions import Run, json_path, parser
+from conditions import Run, json_path, parser, source_tree
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
 SRC = Path(__file__).resolve().parents[1] / "src"
@@ -128,7 +128,7 @@ def main(argv: list[str] | None = None) -> None:
                     help="build the multibody chassis once, without the disk cache")
     ap.add_argument("--blas", action="store_true",
                     help="also a dense Cholesky on 1 and on 2 BLAS threads")
-    ap.add_argument("--baseline", metavar="SRC", type=Path, default=None,
+    ap.add_argument("--baseline", metavar="SRC", type=source_tree, default=None,
                     help="also the cold and cached builds of the source tree SRC and of this "
                          "one, each in a fresh interpreter, alternately (the peer)")
     args = ap.parse_args(argv)
@@ -200,7 +200,7 @@ def main(argv: list[str] | None = None) -> None:
     if args.blas:
         out["blas"] = blas_threads()
     if args.baseline:
-        out["baseline"] = child_builds(args.baseline.resolve())
+        out["baseline"] = child_builds(Path(args.baseline))
         out["current"] = child_builds(SRC)
         for k in ("baseline", "current"):
             r = out[k]

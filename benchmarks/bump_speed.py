@@ -51,7 +51,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from conditions import Run, json_path, parser
+from conditions import Run, json_path, parser, source_tree
 from phase_timing import cpu_of_phases
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
@@ -145,8 +145,9 @@ def main(argv: list[str] | None = None) -> None:
                     help="only the first case (the CLI's defaults: fast module, the mode rule)")
     ap.add_argument("--repeat", type=int, default=1, metavar="N",
                     help="run each case N times, keep the fastest (default 1)")
-    ap.add_argument("--baseline", metavar="SRC", help="the first case also from the package "
-                    "in SRC (an older source tree), just before the new one")
+    ap.add_argument("--baseline", metavar="SRC", type=source_tree,
+                    help="the first case also from the package in SRC (an older source tree), "
+                         "just before the new one")
     ap.add_argument("--cache", action="store_true", help="the first case's model build "
                     "without the cache, on a miss and on a hit (a new, empty cache folder)")
     args = ap.parse_args(argv)

@@ -49,6 +49,23 @@ def parser(doc: str | None, name: str) -> argparse.ArgumentParser:
     return p
 
 
+def source_tree(text: str) -> str:
+    """``--baseline SRC``'s type: SRC resolved, refused unless it holds a chassisfe package (a
+    missing folder on PYTHONPATH is skipped silently, and the run would time this tree
+    against itself)."""
+    path = Path(text).expanduser().resolve()
+    if not (path / "chassisfe" / "__init__.py").is_file():
+        raise argparse.ArgumentTypeError(f"{text}: no chassisfe package there (give a source "
+                                         "tree's src folder, e.g. /tmp/old/src)")
+    return str(path)
+
+
+def checkout_tree(text: str) -> str:
+    """A checkout's root (``TREE/src/chassisfe``), resolved; as :func:`source_tree`."""
+    source_tree(str(Path(text) / "src"))
+    return str(Path(text).expanduser().resolve())
+
+
 def json_path(args: argparse.Namespace, name: str, *modes: str) -> Path:
     """``--json`` if given, else ``benchmarks/results/<name>[_<mode>...].json`` with the
     modes that are set (e.g. ``bump_speed_quick``)."""

@@ -42,7 +42,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from conditions import Run, json_path, parser
+from conditions import Run, json_path, parser, source_tree
 from phase_timing import cpu_of_phases
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
@@ -129,7 +129,7 @@ def main(argv: list[str] | None = None) -> None:
                     help="comma-separated (default: braking,skidpad,launch)")
     ap.add_argument("--repeat", type=int, default=1, metavar="N",
                     help="run each case N times, keep the fastest (CPU)")
-    ap.add_argument("--baseline", metavar="SRC",
+    ap.add_argument("--baseline", metavar="SRC", type=source_tree,
                     help="every manoeuvre also from the package in SRC (an older source tree)")
     args = ap.parse_args(argv)
     if args.child is not None:

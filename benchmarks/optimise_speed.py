@@ -42,7 +42,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from conditions import Run, json_path, parser
+from conditions import Run, checkout_tree, json_path, parser
 from semimonocoque import sizing_inputs
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
@@ -215,7 +215,7 @@ def cli(argv: list[str] | None = None) -> None:
                     help="designs in the NSGA-II generation (default 40, the CLI's --pop-size)")
     ap.add_argument("--layups", action="store_true",
                     help="the Semi-monocoque with its layups against its tubes only")
-    ap.add_argument("--base", metavar="TREE", type=Path, default=None,
+    ap.add_argument("--base", metavar="TREE", type=checkout_tree, default=None,
                     help="with --layups: time TREE's evaluation too, alternately (its src)")
     ap.add_argument("--rounds", type=int, default=3,
                     help="with --layups: alternating rounds of 5 evaluations (default 3)")

@@ -36,7 +36,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from conditions import ROOT, Run, json_path, parser
+from conditions import ROOT, Run, json_path, parser, source_tree
 
 GOAL_CPU_S = 0.5
 LAYUP = "[45/-45/0/90/c12.7]_S"
@@ -110,8 +110,9 @@ def main(argv: list[str] | None = None) -> None:
                     help=f"also chassisfe laminate '{LAYUP}' --json end to end")
     ap.add_argument("--every-command", action="store_true",
                     help="also each command's --help")
-    ap.add_argument("--baseline", metavar="SRC", help="also every case on the package in SRC "
-                    "(an older source tree), interleaved")
+    ap.add_argument("--baseline", metavar="SRC", type=source_tree,
+                    help="also every case on the package in SRC (an older source tree), "
+                         "interleaved")
     args = ap.parse_args(argv)
     if args.repeat < 1:
         ap.error("--repeat must be >= 1")

@@ -26,7 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from conditions import ROOT, Run, json_path, parser
+from conditions import ROOT, Run, json_path, parser, source_tree
 
 CLI = str(Path(sys.executable).with_name("chassisfe"))
 EXAMPLE = "examples/fsae2012"
@@ -54,7 +54,7 @@ def once(src: Path, out: Path, pycache: Path, extra: list[str]) -> dict:
 
 def main(argv: list[str] | None = None) -> None:
     ap = parser(__doc__, "study_speed")
-    ap.add_argument("--baseline", type=Path, default=None,
+    ap.add_argument("--baseline", metavar="SRC", type=source_tree, default=None,
                     help="an older tree's src folder, run alternately with this one")
     ap.add_argument("--repeat", type=int, default=2, help="timed runs of each (best of)")
     ap.add_argument("--args", default="", help="more options for study (both trees)")
@@ -62,7 +62,7 @@ def main(argv: list[str] | None = None) -> None:
     extra = shlex.split(args.args)
     trees = {"this": ROOT / "src"}
     if args.baseline is not None:
-        trees["baseline"] = args.baseline.resolve()
+        trees["baseline"] = Path(args.baseline)
     run = Run("study_speed")
     out: dict = {"command": f"chassisfe study {EXAMPLE} {' '.join(extra)}".strip(),
                  "trees": {k: str(v) for k, v in trees.items()}, "runs": {k: [] for k in trees}}

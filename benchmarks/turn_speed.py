@@ -59,7 +59,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from conditions import Run, json_path, parser
+from conditions import Run, json_path, parser, source_tree
 from phase_timing import cpu_of_phases
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "fsae2012"
@@ -175,7 +175,7 @@ def main(argv: list[str] | None = None) -> None:
                     "the CLI's, 90 deg on connector tyres and 60 on wheels; --quick: 20)")
     ap.add_argument("--repeat", type=int, default=1, metavar="N",
                     help="run each case N times, keep the fastest")
-    ap.add_argument("--baseline", metavar="SRC",
+    ap.add_argument("--baseline", metavar="SRC", type=source_tree,
                     help="every tyre also from the package in SRC (an older source tree)")
     ap.add_argument("--old-joint", action="store_true",
                     help="the wheel tyres also with the old spindle joint order")
