@@ -205,6 +205,15 @@ def test_cli_optimise_small(tmp_path):
     rows = (out / "history.csv").read_text().splitlines()[1:]
     assert len(lines) == len(rows) and [r.split(",")[0] for r in rows[:2]] == ["0", "1"]
     assert " kg, worst constraint " in lines[-1] and "left" in lines[-1]
+    # and lines for the later phases: the discrete repair's moves, each NSGA-II generation
+    later = [s.strip() for s in result.stderr.splitlines()]
+    discrete = [s for s in later if s.startswith("discrete ") and " evaluations: " in s]
+    assert discrete and discrete[0].startswith("discrete 1/2000 evaluations: ")
+    assert "rounded up: " in discrete[0]
+    told = {s.split("; ", 1)[1] for s in discrete}
+    assert set(summary["discrete"]["moves"]) <= told       # every move kept, as it was kept
+    assert [s.split(":")[0] for s in later if s.startswith("NSGA-II")] == [
+        "NSGA-II", "NSGA-II 1/1"]
     assert summary["discrete"]["feasible"]
     assert summary["discrete"]["mass_kg"] < summary["initial"]["mass_kg"]
     for name in ("gauges.csv", "history.csv", "convergence.png", "pareto.png", "pareto.csv",

@@ -211,3 +211,25 @@ def test_refresh_loads_passes_are_headed(plain):
     lines = plain.getvalue().splitlines()
     assert lines[0] == "  optimisation 1 of 2" and lines[2].startswith("  optimisation 2 of 2")
     assert lines[3].startswith("  SLSQP 0/3: 27.900 kg, worst constraint ? +0 (feasible)")
+
+
+def test_later_phase_lines():
+    """The discrete repair's, NSGA-II's, the checks' and the refresh's lines: the budget left
+    is the smaller of the evaluations' and --discrete-seconds'."""
+    row = {"evaluations": 50, "max_evaluations": 2000, "elapsed_s": 2.0, "max_seconds": 10.0,
+           "mass_kg": 25.9411, "feasible": False, "violation": 0.0123, "move": "up FB"}
+    assert _progress.phase_text("discrete", row) == (
+        "discrete 50/2000 evaluations: 25.941 kg, violation 0.0123, 2.0 s elapsed, at most "
+        "8.0 s left; up FB")
+    row.update(max_seconds=None, feasible=True)
+    assert ", feasible, 2.0 s elapsed, at most 1:18 left; up FB" in _progress.phase_text(
+        "discrete", row)
+    assert _progress.phase_text("generation", {
+        "generation": 4, "generations": 20, "evaluations": 160, "feasible": 0,
+        "lightest_kg": None, "elapsed_s": 2.0}) == (
+        "NSGA-II 4/20: 160 designs, 0 feasible, none feasible yet, 2.0 s elapsed, at most "
+        "8.0 s left")
+    assert _progress.phase_text("pareto_start", {"workers": 2, "scheduler": None}) == (
+        "NSGA-II: starting 2 Dask worker(s)")
+    assert _progress.phase_text("checks", {"car": "optimised"}).startswith("checks: ")
+    assert _progress.phase_text("refresh", {"what": "x"}) == "refresh: x"

@@ -159,6 +159,48 @@ class IterationLines:
                                                           maxiter)))
 
 
+    def phase(self, phase: str, row: dict) -> None:
+        """``phases(phase, row)`` for ``analyses.design.optimise.run`` and ``esl.run``: a
+        line per report of the discrete repair, the NSGA-II generations, the checks and the
+        refresh (:func:`phase_text`)."""
+        say_plain(self.indent + phase_text(phase, row))
+
+
+def phase_text(phase: str, row: dict) -> str:
+    """One line for a later phase of the optimisation, e.g. ``discrete 57/2000 evaluations:
+    25.941 kg, feasible, 3.2 s elapsed, at most 0:40 left; up FB: violation 0.003`` or
+    ``NSGA-II 3/20: 120 designs, 37 feasible, the lightest 25.802 kg, 2.1 s elapsed, at most
+    12.0 s left``."""
+    if phase == "discrete":
+        n, limit, elapsed = row["evaluations"], row["max_evaluations"], row["elapsed_s"]
+        left = items_left(elapsed, n, limit)
+        if row.get("max_seconds") is not None:
+            left = min(left if left is not None else math.inf,
+                       max(row["max_seconds"] - elapsed, 0.0))
+        state = "feasible" if row["feasible"] else f"violation {row['violation']:.3g}"
+        tail = "" if left is None else f", at most {clock(left)} left"
+        move = f"; {row['move']}" if row.get("move") else ""
+        return (f"discrete {n}/{limit} evaluations: {row['mass_kg']:.3f} kg, {state}, "
+                f"{clock(elapsed)} elapsed{tail}{move}")
+    if phase == "pareto_start":
+        where = (f"connecting to {row['scheduler']}" if row.get("scheduler")
+                 else f"starting {row['workers']} Dask worker(s)")
+        return f"NSGA-II: {where}"
+    if phase == "generation":
+        g, total, elapsed = row["generation"], row["generations"], row["elapsed_s"]
+        left = items_left(elapsed, g, total)
+        lightest = ("none feasible yet" if row["lightest_kg"] is None
+                    else f"the lightest {row['lightest_kg']:.3f} kg")
+        tail = "" if left is None else f", at most {clock(left)} left"
+        return (f"NSGA-II {g}/{total}: {row['evaluations']} designs, {row['feasible']} "
+                f"feasible, {lightest}, {clock(elapsed)} elapsed{tail}")
+    if phase == "checks":
+        return f"checks: twist, free-free modes and strength of the {row['car']} car"
+    if phase == "refresh":
+        return f"refresh: {row['what']}"
+    return f"{phase}: {row}"
+
+
 def iteration_text(iteration: int, maxiter: int, row: dict, elapsed: float,
                    left: float | None) -> str:
     """``SLSQP 3/200: 24.512 kg, worst constraint strength (KS) +0.012 (feasible), min RF 1.53,

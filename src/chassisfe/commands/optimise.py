@@ -105,13 +105,15 @@ def register(app: typer.Typer) -> None:
                       f"layups under {len(cases) + 1} load cases"):
                 if refresh_loads:
                     try:
-                        loop = esl.run(vehicle, spec, options, cases, tasks, iterations)
+                        loop = esl.run(vehicle, spec, options, cases, tasks, iterations,
+                                       iterations.phase)
                     except esl.TaskFailed as exc:         # nothing written, exit code 3
                         print_error(f"--refresh-manoeuvres: {exc}")
                         raise typer.Exit(code=EXIT_TASKS_FAILED) from None
                     result = loop.second
                 else:
-                    result = optimise.run(vehicle, spec, cases, options, iterations)
+                    result = optimise.run(vehicle, spec, cases, options, iterations,
+                                          iterations.phase)
             variant_written = result.feasible or accept_infeasible
             with step(f"writing {out}"), staged_output(out) as stage:
                 summary = write_optimise(stage, result, command_line(), variant_written)

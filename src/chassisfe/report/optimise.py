@@ -169,6 +169,7 @@ def write_optimise(stage: Path, result, command: str = "", variant: bool = True)
                                         result.discrete.layups)),
                      "feasible": result.discrete.feasible,
                      "evaluations": result.discrete.evaluations,
+                     "moves": result.discrete.moves,
                      "gauges": {g.name: s.label for g, s in zip(design.groups,
                                                                 result.discrete.sizes)}},
         "mixed_sections_unified": model.mixed,

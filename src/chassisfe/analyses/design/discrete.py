@@ -64,11 +64,12 @@ def layup_ok(counts: PlyCounts, grp) -> bool:
 class DiscreteDesigns:
     """Evaluations of discrete designs on a ChassisProblem, cached."""
 
-    def __init__(self, problem):
+    def __init__(self, problem, evaluated=None):
         self.problem, self.model = problem, problem.model
         self.groups = self.model.design.groups
         self.pgroups = self.model.design.panel_groups
         self.cache: dict = {}
+        self.evaluated = evaluated            # called after each new evaluation
 
     def layup(self, g: int, counts: PlyCounts, core: int):
         grp = self.pgroups[g]
@@ -97,6 +98,8 @@ class DiscreteDesigns:
             x, c = self.x_and_c(key)
             ev = self.model.evaluate(x, gradients=False, panel_c=c)
             self.cache[key] = (ev, *self.problem.feasible(ev))
+            if self.evaluated is not None:
+                self.evaluated()
         return self.cache[key]
 
 
@@ -168,18 +171,41 @@ def _neighbours(designs: DiscreteDesigns, key, lighter: bool):
 
 
 def discrete_repair(problem, x_cont: np.ndarray, max_evaluations: int = 2000,
-                    max_seconds: float | None = None) -> DiscreteResult:
-    """Round up, repair, descend (module docstring)."""
+                    max_seconds: float | None = None, progress=None,
+                    every_s: float = 2.0) -> DiscreteResult:
+    """Round up, repair, descend (module docstring). ``progress(row)`` is told of each move
+    kept and, between moves, every ``every_s`` seconds of evaluations: ``row`` has the
+    ``evaluations`` so far and ``max_evaluations``, ``elapsed_s`` and ``max_seconds``, the
+    current design's ``mass_kg``, ``feasible`` and ``violation``, and the last ``move``."""
     t0 = time.perf_counter()
-    designs = DiscreteDesigns(problem)
+    state: dict = {"told": t0}
+
+    def tell(move: str | None = None) -> None:
+        now = time.perf_counter()
+        if progress is None or "ev" not in state or (move is None
+                                                     and now - state["told"] < every_s):
+            return
+        state["told"] = now
+        progress({"evaluations": len(designs.cache), "max_evaluations": max_evaluations,
+                  "elapsed_s": now - t0, "max_seconds": max_seconds,
+                  "mass_kg": state["ev"].mass, "feasible": state["ok"],
+                  "violation": state["viol"], "move": move or state.get("move")})
+
+    designs = DiscreteDesigns(problem, evaluated=tell)
 
     def out_of_budget():
         return len(designs.cache) >= max_evaluations or (
             max_seconds is not None and time.perf_counter() - t0 > max_seconds)
 
+    def kept(move: str, ev, ok, viol) -> None:
+        moves.append(move)
+        state.update(ev=ev, ok=ok, viol=viol, move=move)
+        tell(move)
+
     key = round_up(problem, x_cont)
     ev, ok, viol = designs(key)
-    moves = [f"rounded up: {ev.mass:.3f} kg, violation {viol:.3g}"]
+    moves: list[str] = []
+    kept(f"rounded up: {ev.mass:.3f} kg, violation {viol:.3g}", ev, ok, viol)
     while not ok and not out_of_budget():
         best = None
         for label, trial in _neighbours(designs, key, lighter=False):
@@ -193,17 +219,17 @@ def discrete_repair(problem, x_cont: np.ndarray, max_evaluations: int = 2000,
             break
         key = best[1]
         ev, ok, viol = designs(key)
-        moves.append(f"up {best[2]}: violation {viol:.3g}")
+        kept(f"up {best[2]}: violation {viol:.3g}", ev, ok, viol)
     improved = ok
     while improved and not out_of_budget():
         improved = False
         for label, trial in _neighbours(designs, key, lighter=True):
             if designs.mass(trial) >= ev.mass - 1e-9:
                 continue
-            e2, ok2, _ = designs(trial)
+            e2, ok2, v2 = designs(trial)
             if ok2 and e2.mass < ev.mass - 1e-9:
-                moves.append(f"{label}: {e2.mass:.3f} kg")
                 key, ev = trial, e2
+                kept(f"{label}: {e2.mass:.3f} kg", ev, ok2, v2)
                 improved = True
                 break
             if out_of_budget():

@@ -110,28 +110,45 @@ class RefreshResult:
 
 def run(vehicle: Vehicle, design, options: optimise.OptimiseOptions,
         cases: list[LoadCase] | None = None, manoeuvres: list[Task] = (),
-        progress=None) -> RefreshResult:
+        progress=None, phases=None) -> RefreshResult:
     """The loop of the module docstring on the quasi-static standard states (``cases``: the
     hand-made car's, when already computed) and the critical instants of ``manoeuvres``;
     ``progress(iteration, maxiter, row)`` told of each SLSQP iteration of both optimisations
-    (``optimise.minimise``), ``row["pass"]`` 1 or 2."""
+    (``optimise.minimise``), ``row["pass"]`` 1 or 2; ``phases(phase, row)`` of the later
+    phases of both (``optimise.run``, ``row["pass"]`` too) and of the refresh between them
+    (``"refresh"``, row ``{"what": ...}``: the manoeuvres on the hand-made car, the
+    quasi-static states and the manoeuvres on the optimised one)."""
     def told(n):
         if progress is None:
             return None
         return lambda iteration, maxiter, row: progress(iteration, maxiter, {**row, "pass": n})
+
+    def phases_of(n):
+        if phases is None:
+            return None
+        return lambda phase, row: phases(phase, {**row, "pass": n})
+
+    def refresh(what: str) -> None:
+        if phases is not None:
+            phases("refresh", {"what": what})
     cases = quasi_static_cases(vehicle) if cases is None else cases
+    if manoeuvres:
+        refresh(f"{len(manoeuvres)} manoeuvre(s) on the hand-made car")
     mbd_old = manoeuvre_cases(vehicle, list(manoeuvres), options.workers,
                               options.scheduler) if manoeuvres else []
-    first = optimise.run(vehicle, design, cases + mbd_old, options, told(1))
+    first = optimise.run(vehicle, design, cases + mbd_old, options, told(1), phases_of(1))
     optimised = first.optimised_vehicle()
+    refresh("the quasi-static states of the optimised car")
     refreshed = quasi_static_cases(optimised)
     change = load_change(cases, refreshed)
     mbd_new = []
     if manoeuvres:
+        refresh(f"{len(manoeuvres)} manoeuvre(s) on the optimised car")
         mbd_new = manoeuvre_cases(optimised, list(manoeuvres), options.workers,
                                   options.scheduler)
         change["manoeuvres"] = envelope_change(mbd_old, mbd_new)
-    second = optimise.run(vehicle, design, refreshed + mbd_new, options, told(2))
+    second = optimise.run(vehicle, design, refreshed + mbd_new, options, told(2),
+                          phases_of(2))
     second.timings["refresh_first_run_s"] = sum(v for k, v in first.timings.items()
                                                 if k.endswith("_s"))
     return RefreshResult(first, second, change)

@@ -360,15 +360,18 @@ def resized_vehicle(vehicle: Vehicle, design: Design, sizes, name: str = "optimi
                    variant=name, panels=tuple(panels))
 
 
-def _checks(vehicle: Vehicle, optimised: Vehicle, cases, design: Design) -> dict:
+def _checks(vehicle: Vehicle, optimised: Vehicle, cases, design: Design,
+            progress=None) -> dict:
     """The standard studies (their default meshes) on both cars: spider twist stiffness,
     first free-free torsion frequency, minimum reserve factor over the cases + twist (the
     optimiser's strength target covers the twist case too, so its stiffness case is counted
     here, ``minimum(stiffness=True)``; ``chassisfe strength`` leaves it out of its minimum)
-    and over the strength cases alone."""
+    and over the strength cases alone; ``progress({"car": label})`` as each car's begin."""
     out = {}
     all_cases = list(cases) + [twist.twist_load_case(vehicle, design.twist_force_n)]
     for label, v in (("initial", vehicle), ("optimised", optimised)):
+        if progress is not None:
+            progress({"car": label})
         tw = twist.run(v)
         mo = modal.run_free_free(v, 10)
         st = strength.run(v, all_cases, effective_length=design.effective_length)
@@ -386,9 +389,15 @@ def _checks(vehicle: Vehicle, optimised: Vehicle, cases, design: Design) -> dict
 
 
 def run(vehicle: Vehicle, design: Design, cases, options: OptimiseOptions = OptimiseOptions(),
-        progress=None) -> OptimisationResult:
+        progress=None, phases=None) -> OptimisationResult:
     """Continuous SLSQP, discrete repair, and (``generations`` > 0) the NSGA-II front;
-    ``progress(iteration, maxiter, row)`` told of each SLSQP iteration (:func:`minimise`)."""
+    ``progress(iteration, maxiter, row)`` told of each SLSQP iteration (:func:`minimise`);
+    ``phases(phase, row)`` of the later ones: ``"discrete"`` (``discrete_repair``'s rows),
+    ``"pareto_start"`` (the Dask client starting, row ``{"workers"}``), ``"generation"``
+    (``pareto.nsga2``'s rows) and ``"checks"`` (row ``{"car"}``, each car's studies)."""
+    def told(phase: str):
+        return None if phases is None else (lambda row: phases(phase, row))
+
     timings = {}
     t0 = time.perf_counter()
     model = SizingModel(vehicle, design, cases)
@@ -408,7 +417,8 @@ def run(vehicle: Vehicle, design: Design, cases, options: OptimiseOptions = Opti
                     progress=progress)
     timings["continuous_s"] = cont.seconds
     cont_eval = model.evaluate(cont.x, gradients=False)
-    disc = discrete_repair(problem, cont.x, max_seconds=options.discrete_seconds)
+    disc = discrete_repair(problem, cont.x, max_seconds=options.discrete_seconds,
+                           progress=told("discrete"))
     timings["discrete_s"] = disc.seconds
     front = None
     if options.generations > 0:
@@ -419,16 +429,20 @@ def run(vehicle: Vehicle, design: Design, cases, options: OptimiseOptions = Opti
         panels = (disc.x[nt:], model.panel_c_of_layups(
             [parse_layup(t, m.ply, m.ply_thickness, m.core, materials=model.materials)
              for t, m in zip(disc.layups, model.group_materials)])) if disc.layups else None
+        if phases is not None:
+            phases("pareto_start", {"workers": options.workers, "scheduler": options.scheduler})
         with pareto.dask_client(options.scheduler, options.workers) as client:
             evaluator = pareto.DaskEvaluator(client, model, panels)
             front = pareto.nsga2(model, evaluator, targets.safety_factor, options.pop_size,
-                                 options.generations, options.seed, seeds)
+                                 options.generations, options.seed, seeds,
+                                 progress=told("generation"))
         timings["pareto_s"] = time.perf_counter() - t1
     checks = {}
     if options.check:
         t1 = time.perf_counter()
         checks = _checks(vehicle, resized_vehicle(vehicle, design, disc.sizes,
-                                                  layups=disc.layups), cases, design)
+                                                  layups=disc.layups), cases, design,
+                         told("checks"))
         timings["checks_s"] = time.perf_counter() - t1
     return OptimisationResult(vehicle, design, model, problem, targets, initial, rigid, cont,
                               cont_eval, disc, front, checks, timings)

@@ -93,10 +93,13 @@ class ParetoResult:
 
 
 def nsga2(model: SizingModel, evaluate, safety_factor: float = 1.0, pop_size: int = 40,
-          generations: int = 20, seed: int = 1, initial: np.ndarray | None = None
-          ) -> ParetoResult:
+          generations: int = 20, seed: int = 1, initial: np.ndarray | None = None,
+          progress=None) -> ParetoResult:
     """NSGA-II (module docstring) with ``evaluate(X) -> (n, 4)`` (``DaskEvaluator`` or
-    ``lambda X: evaluate_batch(model, X)``); ``initial`` designs seed the population."""
+    ``lambda X: evaluate_batch(model, X)``); ``initial`` designs seed the population.
+    ``progress(row)`` is told of each generation evaluated: ``generation`` of
+    ``generations``, ``evaluations`` so far, ``feasible`` designs seen, the lightest of them
+    (``lightest_kg``, None before the first), ``elapsed_s``."""
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.problem import Problem
     from pymoo.operators.crossover.sbx import SBX
@@ -108,6 +111,7 @@ def nsga2(model: SizingModel, evaluate, safety_factor: float = 1.0, pop_size: in
     groups = model.design.groups
     upper = np.array([len(g.sizes) - 1 for g in groups])
     seen_m, seen_t, times = [], [], []
+    evaluated, started = [0], time.perf_counter()
 
     class Gauges(Problem):
         def __init__(self):
@@ -121,6 +125,12 @@ def nsga2(model: SizingModel, evaluate, safety_factor: float = 1.0, pop_size: in
             ok = safety_factor * R[:, 2] <= 1
             seen_m.extend(R[ok, 0])
             seen_t.extend(R[ok, 1])
+            evaluated[0] += len(X)
+            if progress is not None:
+                progress({"generation": len(times), "generations": generations,
+                          "evaluations": evaluated[0], "feasible": len(seen_m),
+                          "lightest_kg": min(seen_m) if seen_m else None,
+                          "elapsed_s": time.perf_counter() - started})
             out["F"] = np.column_stack([R[:, 0], -R[:, 1]])
             out["G"] = (safety_factor * R[:, 2] - 1)[:, None]
 
