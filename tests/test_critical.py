@@ -224,6 +224,13 @@ def test_braking_in_a_turn_reports_combined_slip(vehicle):
     m = replace(r.record.manoeuvre, combined_limit=0.5 * peak)
     events = m.events(None, r.record)
     assert any(e.kind == "combined_slip" and e.time >= m.brake_start for e in events)
+    # a run that stopped (diverged) before the brakes came on: its summary says so, no
+    # traceback (the deck car's short turn-braking diverged in the turn and crashed here)
+    early = replace(r.record, dataset=ds.isel(time=np.flatnonzero(
+        ds["time"].values < m.brake_start - 0.05)), completed=False)
+    cut = m.summary(early)
+    assert cut["peak_combined_slip_use"] == {} and cut["peak_pickup_loads_braking"] == {}
+    assert np.isnan(cut["braking_deceleration_m_per_s2"])
 
 
 def _steady(ds):

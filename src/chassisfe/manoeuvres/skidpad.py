@@ -322,16 +322,17 @@ class BrakingInTurnOptions(Brakes, SkidpadOptions):
         braking = self.steady(ds, self.braking_window)
         t = ds["time"].values
         w = self.braking_window(t)
+        braked = t >= self.brake_start - 1e-9     # none when the run stopped before the brakes
         out.update({
             "braking": braking,
             "braking_deceleration_m_per_s2": -braking.get(
                 "longitudinal_acceleration_m_per_s2", math.nan),
             "peak_combined_slip_use": {str(c): float(ds["combined_slip_use"].sel(
-                corner=c).values[t >= self.brake_start - 1e-9].max()) for c in
-                ds["corner"].values},
+                corner=c).values[braked].max()) for c in ds["corner"].values}
+            if braked.any() else {},
             "braking_wheel_load_n": {str(c): float(ds["tyre_fz"].sel(corner=c).values[w]
                                                    .mean()) for c in ds["corner"].values}
             if w.any() else {},
-            "peak_pickup_loads_braking": peak_pickup_loads(ds, t >= self.brake_start - 1e-9),
+            "peak_pickup_loads_braking": peak_pickup_loads(ds, braked),
         })
         return out
