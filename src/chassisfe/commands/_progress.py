@@ -158,7 +158,6 @@ class IterationLines:
                                                items_left(now - self.started, iteration,
                                                           maxiter)))
 
-
     def phase(self, phase: str, row: dict) -> None:
         """``phases(phase, row)`` for ``analyses.design.optimise.run`` and ``esl.run``: a
         line per report of the discrete repair, the NSGA-II generations, the checks and the
