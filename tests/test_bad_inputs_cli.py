@@ -42,6 +42,7 @@ CASES = [
     (["twist", BOX, "--order", "5"], "--order"),
     (["twist", BOX, "--elements", "1000"], "--elements"),
     (["twist", BOX, "--out"], "--out"),
+    (["twist", BOX, "--suspension", "rigid"], "--suspension"),
     (["study", BOX, "--modes", "0"], "--modes"),
     (["study", BOX, "--modes", "x"], "--modes"),
     (["kinematics"], "EXAMPLE"),

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any, cast
 
 import typer
 
@@ -108,13 +109,15 @@ def register(app: typer.Typer) -> None:
                     raise InputError(f"must be > 0, got {lateral:g}",
                                      field="--lateral-g" if accel is None else "--accel")
                 radius = speed ** 2 / (accel if accel is not None else lateral * G)
-            # checked (and the tyre's defaults filled in) before anything is read or built
+            # checked (and the tyre's defaults filled in) before anything is read or built;
+            # TurnOptions checks the words against its Literal fields (the casts say so)
             with option_errors(OPTION_NAMES):
                 options = analysis.TurnOptions(
-                    speed=speed, radius=radius, direction=direction,
+                    speed=speed, radius=radius, direction=cast(Any, direction),
                     angle=None if angle is None else math.radians(angle), ramp_time=ramp,
                     hold_time=hold, steer_time=steer_time, turn_step=turn_step,
-                    kinematics=kinematics, steering=steering, n_modes=modes, tyre=tyre,
+                    kinematics=cast(Any, kinematics), steering=cast(Any, steering),
+                    n_modes=modes, tyre=tyre,
                     mu=mu,
                     mesh=MeshOptions(order=order, elements_per_member=elements))
             with step("reading the vehicle"):

@@ -4,7 +4,7 @@ of report/twist.py."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Optional
+from typing import TYPE_CHECKING, Optional, cast, get_args
 
 import typer
 
@@ -77,19 +77,23 @@ def register(app: typer.Typer) -> None:
                                       "--twist-force" if loads is None else "--loads")
             with option_errors():
                 mesh = MeshOptions(order=order, elements_per_member=elements)
+            if suspension not in ("auto", *get_args(twist_analysis.TwistSupport)):
+                raise InputError(f"must be auto, connectors or spider, got {suspension!r}",
+                                 field="--suspension")
             with step("reading the vehicle"):
                 vehicle = load_any(example, nodes, lines, units, material, abaqus, stations,
                                    hardpoints)
                 chosen = select(vehicle, variant)
                 others = [select(vehicle, v.strip()) for v in compare.split(",")
                           if v.strip() and v.strip().lower() != chosen.variant]
-            if suspension == "auto":
-                suspension = "connectors" if vehicle.suspension is not None else "spider"
-            corner_models = [suspension] + (["spider"] if suspension == "connectors" else [])
+            corner = cast("twist_analysis.TwistSupport", suspension if suspension != "auto"
+                          else "connectors" if vehicle.suspension is not None else "spider")
+            corner_models: list[twist_analysis.TwistSupport] = [corner] + (
+                ["spider"] if corner == "connectors" else [])
             with step(f"static twist, {len(load_values)} load cases, "
                       f"{len(corner_models) * (1 + len(others))} models"):
-                result = twist_analysis.run(chosen, load_values, suspension, mesh)
-                references = [twist_analysis.run(v, load_values, suspension, mesh)
+                result = twist_analysis.run(chosen, load_values, corner, mesh)
+                references = [twist_analysis.run(v, load_values, corner, mesh)
                               for v in others]
                 references += [twist_analysis.run(v, load_values, cm, mesh)
                                for cm in corner_models[1:] for v in [chosen, *others]]

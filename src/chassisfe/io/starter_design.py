@@ -91,7 +91,8 @@ def starter_design(frame: Frame) -> tuple[str, list[str]]:
                 sizes.append(TubeSize(od, wall))
     sizes.sort(key=lambda s: (s.area, s.od))
     rules = _rules()
-    spec, held = {}, {}
+    spec: dict[str, dict] = {}
+    held: dict[str, list[str]] = {}
     for group in sorted(groups):
         keys = sorted(groups[group])
         for key in keys:
@@ -99,7 +100,7 @@ def starter_design(frame: Frame) -> tuple[str, list[str]]:
             rule = next((r for r in rules.values() if r.admits(TubeSize(od, wall), 1e-6)),
                         None)
             name = group or "UNGROUPED"          # a deck's element in no ELSET
-            entry = {} if group else {"lines": [group]}
+            entry: dict[str, object] = {} if group else {"lines": [group]}
             if len(keys) > 1:
                 name, entry = f"{name}_{key}", {"lines": [group], "section": key}
             if rule is not None:

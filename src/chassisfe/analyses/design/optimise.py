@@ -326,7 +326,7 @@ class OptimisationResult:
                                layups=self.discrete.layups)
 
 
-def resize_entries(design: Design, sizes) -> list[tuple[str, str | None, object]]:
+def resize_entries(design: Design, sizes) -> list[tuple[str, str | None, BeamSection]]:
     """(line group, from key or None, BeamSection) of every design group's new size."""
     out = []
     for grp, size in zip(design.groups, sizes):
