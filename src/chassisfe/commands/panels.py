@@ -15,7 +15,7 @@ from ..analyses.modal.panel_options import DEFAULT_CORES_MM, DEFAULT_LAYUPS, EDG
 from ..errors import InputError
 from ..io.outdir import staged_output
 from ..model.layup import DEFAULT_CORE_MATERIAL, DEFAULT_PLY_MATERIAL, DEFAULT_PLY_THICKNESS
-from ._common import bounded, command_line, say, step, user_errors
+from ._common import bounded, command_line, option_errors, say, step, user_errors
 from ._vocabulary import deprecated, renamed
 
 MM = 1e-3
@@ -65,9 +65,17 @@ def panel_study(
         ply_thickness_mm = renamed(ply_thickness, ply_thickness_mm, "--ply-thickness",
                                    "--ply-thickness-mm", DEFAULT_PLY_THICKNESS / MM)
         bounded(modes, "--modes", 1, 100)
+        for name, value in (("--length-mm", length_mm), ("--width-mm", width_mm),
+                            ("--element-size-mm", element_size_mm),
+                            ("--ply-thickness", ply_thickness_mm)):
+            if not value > 0:                  # in the unit given, before the SI options
+                raise InputError(f"must be > 0, got {value:g}", field=name)
         options = PlateOptions(length_mm * MM, width_mm * MM, element_size_mm * MM, edges,
                                modes, ply, ply_thickness_mm * MM, core)
-        options.check()
+        with option_errors({"length": "--length-mm", "width": "--width-mm",
+                            "element_size": "--element-size-mm", "n_modes": "--modes",
+                            "ply_thickness": "--ply-thickness"}):
+            options.check()
         texts = [t.strip() for t in layups.split(",") if t.strip()]
         cores = _numbers(cores_mm, "--cores-mm")
         with step(f"{len(texts)} layups ({options.edges})"):

@@ -14,7 +14,8 @@ from ..io.outdir import staged_output
 from ..report.thesis import support
 from ._common import (
     abaqus_option, bounded, hardpoints_option, lines_option, load_any, material_option,
-    nodes_option, say, select, stations_option, step, units_option, user_errors)
+    nodes_option, option_errors, say, select, stations_option, step, units_option,
+    user_errors)
 
 
 FIGURES = ("none", "png", "all")
@@ -64,7 +65,8 @@ def register(app: typer.Typer) -> None:
                                hardpoints)
             names = (list(vehicle.variant_names()) if variants == "all"
                      else [v.strip().lower() for v in variants.split(",") if v.strip()])
-            models = [select(vehicle, n) for n in names]
+            with option_errors({"--variant": "--variants"}):
+                models = [select(vehicle, n) for n in names]
             corner_model = "connectors" if vehicle.suspension is not None else "spider"
             wall = {"load": time.perf_counter() - t0}
             cpu = {"load": time.process_time() - c0}
