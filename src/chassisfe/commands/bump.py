@@ -7,7 +7,8 @@ from pathlib import Path
 import typer
 
 from ..io.outdir import check_target, staged_output
-from ._common import command_line, console, exit_code, option_errors, say, step, user_errors
+from ._common import (command_line, console, exit_code, option_errors, say, select, step,
+                      user_errors)
 
 
 def register(app: typer.Typer) -> None:
@@ -57,7 +58,7 @@ def register(app: typer.Typer) -> None:
                                       n_modes=modes, mesh=MeshOptions(
                                           order=order, elements_per_member=elements))
             with step("reading the vehicle"):
-                vehicle = load_vehicle(example).with_variant(variant)
+                vehicle = select(load_vehicle(example), variant)
                 if no_occupants:
                     vehicle = vehicle.without_occupants()
             with option_errors({"corners": "--corner"}):

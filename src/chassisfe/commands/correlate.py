@@ -10,7 +10,7 @@ import typer
 from ..analyses.testdata.calibration_parameters import PARAMETERS, PRELOAD, TUBE, check_name
 from ..errors import InputError
 from ..io.outdir import check_target, staged_output
-from ._common import command_line, console, step, user_errors
+from ._common import command_line, console, select, step, user_errors
 
 
 def register(app: typer.Typer) -> None:
@@ -72,7 +72,7 @@ def correlate(
             except InputError as exc:
                 raise InputError(exc.detail, field="--fit") from None
         with step("reading the vehicle, the map and the log"):
-            vehicle = load_vehicle(example).with_variant(variant)
+            vehicle = select(load_vehicle(example), variant)
             cmap = load_channel_map(channel_map)
             lg = read_log(log, {c.channel: c.units for c in cmap.channels if c.units},
                           {c.channel: c.quantity for c in cmap.channels})

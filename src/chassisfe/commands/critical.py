@@ -14,7 +14,8 @@ import typer
 
 from ..io.outdir import check_target, staged_output
 from ..units import STANDARD_GRAVITY
-from ._common import command_line, console, exit_code, option_errors, say, step, user_errors
+from ._common import (command_line, console, exit_code, option_errors, say, select, step,
+                      user_errors)
 from ._vocabulary import deprecated, renamed
 from .bump import _run_with_progress
 
@@ -66,7 +67,7 @@ def _execute(example: Path, variant: str, no_occupants: bool, out: Path, make_op
                 SkidpadOptions=skidpad.SkidpadOptions,
                 BrakingInTurnOptions=skidpad.BrakingInTurnOptions))
         with step("reading the vehicle"):
-            vehicle = load_vehicle(example).with_variant(variant)
+            vehicle = select(load_vehicle(example), variant)
             if no_occupants:
                 vehicle = vehicle.without_occupants()
         with option_errors(OPTION_NAMES):

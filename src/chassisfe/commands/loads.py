@@ -11,8 +11,8 @@ import typer
 from ..analyses.cluster import check_scheduler, check_workers
 from ..errors import InputError
 from ..io.outdir import check_target, staged_output
-from ._common import (EXIT_TASKS_FAILED, bounded, command_line, console, option_errors, step,
-                      user_errors)
+from ._common import (EXIT_TASKS_FAILED, bounded, command_line, console, option_errors, select,
+                      step, user_errors)
 
 if TYPE_CHECKING:
     from ..model.loadcases import AccelerationState
@@ -174,7 +174,7 @@ def register(app: typer.Typer) -> None:
                 tasks = make_tasks(names, sweeps, fixed,
                                    model_overrides(mbd_mesh, modes)) if names else []
             with step("reading the vehicle"):
-                vehicle = load_vehicle(example).with_variant(variant)
+                vehicle = select(load_vehicle(example), variant)
             check_tasks(vehicle, tasks)           # steering input, tyres, corners: no build
 
             def progress(res, done, total):

@@ -11,7 +11,7 @@ from ..analyses.cluster import check_scheduler, check_workers
 from ..errors import InputError
 from ..io.outdir import check_target, staged_output
 from ._common import (EXIT_INFEASIBLE, EXIT_TASKS_FAILED, command_line, console,
-                      option_errors, print_error, step, user_errors)
+                      option_errors, print_error, select, step, user_errors)
 from ._vocabulary import deprecated, renamed
 
 
@@ -89,7 +89,7 @@ def register(app: typer.Typer) -> None:
                                  "--loads-file (refresh a manoeuvre file with chassisfe loads on "
                                  "the written variant)", field="--refresh-loads")
             with step("reading the vehicle, the design and the load cases"):
-                vehicle = load_vehicle(example).with_variant(variant)
+                vehicle = select(load_vehicle(example), variant)
                 design_file = design if design is not None else Path(example) / "design.yaml"
                 spec = load_design(design_file, vehicle.frame,
                                    [p.name for p in vehicle.panels])

@@ -11,7 +11,7 @@ from typing import Optional
 import typer
 
 from ..errors import InputError
-from ._common import console, user_errors
+from ._common import console, select, user_errors
 
 
 def register(app: typer.Typer) -> None:
@@ -43,7 +43,7 @@ def register(app: typer.Typer) -> None:
             if vehicle is not None:
                 summary = folder / "summary.json"
                 chosen = variant or (_variant(summary) if summary.exists() else "base")
-                model = load_vehicle(vehicle).with_variant(chosen)
+                model = select(load_vehicle(vehicle), chosen)
             t0 = time.perf_counter()
             if (folder / "overlays.json").exists():       # a correlate folder
                 page = build_correlation_page(folder)

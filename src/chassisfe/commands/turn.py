@@ -12,7 +12,8 @@ import typer
 from ..errors import InputError
 from ..io.outdir import check_target, staged_output
 from ..units import STANDARD_GRAVITY as G
-from ._common import command_line, console, exit_code, option_errors, say, step, user_errors
+from ._common import (command_line, console, exit_code, option_errors, say, select, step,
+                      user_errors)
 from ._vocabulary import deprecated, renamed
 from .bump import _run_with_progress
 
@@ -121,7 +122,7 @@ def register(app: typer.Typer) -> None:
                     mu=mu,
                     mesh=MeshOptions(order=order, elements_per_member=elements))
             with step("reading the vehicle"):
-                vehicle = load_vehicle(example).with_variant(variant)
+                vehicle = select(load_vehicle(example), variant)
                 if no_occupants:
                     vehicle = vehicle.without_occupants()
             with step("steering input (Eq. 6.4)"):
