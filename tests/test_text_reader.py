@@ -54,6 +54,8 @@ def test_binary_file_refused(tmp_path, what):
 def test_missing_file_names_what_was_expected(tmp_path):
     with pytest.raises(InputError, match="file not found, expected a hardpoint table"):
         read_input(tmp_path / "missing.csv", "hardpoint table")
+    with pytest.raises(InputError, match="file not found, expected an Abaqus input deck"):
+        read_input(tmp_path / "missing.inp", "Abaqus input deck")
 
 
 def test_bom_is_accepted_in_a_specimen_record(tmp_path):

@@ -55,6 +55,11 @@ _Loader.add_implicit_resolver(
 MAX_INPUT_MB = 100.0
 
 
+def _a(what: str) -> str:
+    """``what`` with its article: an Abaqus input deck, a YAML file."""
+    return ("an " if what[:1].lower() in "aeiou" else "a ") + what
+
+
 def read_input(path: str | Path, what: str = "file", max_mb: float = MAX_INPUT_MB) -> str:
     """The text of an input file, read as UTF-8 (a leading BOM is dropped): the one reader of
     every text file a user gives (YAML, CSV, decks, node and line files). A missing file, a
@@ -62,27 +67,27 @@ def read_input(path: str | Path, what: str = "file", max_mb: float = MAX_INPUT_M
     errors naming the file, the line and the column."""
     path = Path(path)
     if path.is_dir():
-        raise InputError(f"is a folder, expected a {what}", file=str(path))
+        raise InputError(f"is a folder, expected {_a(what)}", file=str(path))
     try:
         size = path.stat().st_size
     except FileNotFoundError:
-        raise InputError(f"file not found, expected a {what}", file=str(path)) from None
+        raise InputError(f"file not found, expected {_a(what)}", file=str(path)) from None
     except OSError as e:
         raise InputError(f"cannot read: {e.strerror or e}", file=str(path)) from None
     if size > max_mb * 1e6:         # refused before it is read: no minutes, no gigabytes
-        raise InputError(f"too big for a {what}: {size / 1e6:.1f} MB, the limit is "
+        raise InputError(f"too big for {_a(what)}: {size / 1e6:.1f} MB, the limit is "
                          f"{max_mb:g} MB", file=str(path))
     try:
         data = path.read_bytes()
     except FileNotFoundError:
-        raise InputError(f"file not found, expected a {what}", file=str(path)) from None
+        raise InputError(f"file not found, expected {_a(what)}", file=str(path)) from None
     except OSError as e:
         raise InputError(f"cannot read: {e.strerror or e}", file=str(path)) from None
     nul = data.find(b"\0")
     if nul >= 0:
         line, column = _line_column(data, nul)
         raise InputError(f"a binary file, not text: byte 0x00 at line {line}, column "
-                         f"{column} (expected a {what})", file=str(path), line=line,
+                         f"{column} (expected {_a(what)})", file=str(path), line=line,
                          field="encoding")
     try:
         return data.decode("utf-8-sig")
