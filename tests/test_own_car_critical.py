@@ -59,8 +59,11 @@ def test_launch_at_the_defaults_is_at_the_rear_traction_limit(car):
     """The rear tyres at their peak slip give the acceleration: by the tyre law at the
     recorded rear loads over the mass and the front wheels' spin inertia to 1 % (measured
     0.12 %), and by the closed form whose rear load is the static one plus m a h / l to 5 %
-    (measured +3.3 %: on this 67 kg car the recorded rear load is 11 N, 2.5 %, above it; the
-    example's 3 % holds on its heavier car)."""
+    (measured +3.3 % on this 67 kg car; the example's 3 % holds on its heavier car). The
+    recorded rear load is 11 N above that form's, on this car and on the example alike; the
+    wheels' spin-up moment sum I alpha / l, which the form leaves out, would add 18-21 N
+    (with it the form is 1.8 % high here, 0.7 % on the example): half of it is seen, not
+    explained."""
     run = simulate(car, LaunchOptions())
     assert run.completed, run.events
     s, rec = run.summary(), run.record
