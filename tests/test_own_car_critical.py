@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from chassisfe.io.vehicle_folder import load_vehicle
+from chassisfe.manoeuvres.braking import BrakingOptions
 from chassisfe.manoeuvres.launch import LaunchOptions, traction_limit
 from chassisfe.manoeuvres.simulate import simulate
 from chassisfe.manoeuvres.skidpad import BrakingInTurnOptions, SkidpadOptions
@@ -93,3 +94,17 @@ def test_braking_in_a_turn_at_the_defaults_reaches_its_deceleration(car):
     assert s["braking_deceleration_m_per_s2"] == pytest.approx(m.decel, rel=0.05)
     assert s["steady"]["radius_m"] == pytest.approx(m.radius, rel=0.05)
     assert not [e for e in run.events if e.kind == "wheel_lift"]
+
+
+@pytest.mark.xfail(strict=True, reason="not explained: on this 67 kg car with 7 kg wheels the "
+                   "1 g braking moves 171.7 N to the front axle against the closed form's "
+                   "142.0 N, (m a h + sum J a / r) / l (121 N without the wheels' spin); the "
+                   "example's is within 2 % (tests/test_critical.py, 4 %)")
+def test_braking_at_the_defaults_moves_the_closed_forms_load_transfer(car):
+    run = simulate(car, BrakingOptions())
+    assert run.completed, run.events
+    s, rec = run.summary(), run.record
+    axles, a = rec.extra["axles"], s["steady_deceleration_m_per_s2"]
+    spin = sum(w.spin_inertia / w.radius for w in rec.extra["wheels"].values())
+    expected = (axles["mass"] * axles["h"] + spin) * a / axles["l"]
+    assert s["front_load_transfer_n"] == pytest.approx(expected, rel=0.04)
