@@ -96,13 +96,25 @@ def test_braking_in_a_turn_at_the_defaults_reaches_its_deceleration(car):
     assert not [e for e in run.events if e.kind == "wheel_lift"]
 
 
-@pytest.mark.xfail(strict=True, reason="not explained: on this 67 kg car with 7 kg wheels the "
-                   "1 g braking moves 171.7 N to the front axle against the closed form's "
-                   "142.0 N, (m a h + sum J a / r) / l (121 N without the wheels' spin); the "
-                   "example's is within 2 % (tests/test_critical.py, 4 %)")
-def test_braking_at_the_defaults_moves_the_closed_forms_load_transfer(car):
+def test_braking_at_the_defaults_locks_the_rear_wheels_and_says_so(car):
+    """1 g with the default 0.6 front bias is more than this light car's unloaded rear tyres
+    give: the rear wheels lock, the run says so (``wheel_lock``), and a locked wheel stays
+    locked (the brake is a friction torque: its slip ratio stays at or above -1; a constant
+    torque had turned the rear wheels backwards, slip ratio -4.8)."""
     run = simulate(car, BrakingOptions())
     assert run.completed, run.events
+    locked = {e.where for e in run.events if e.kind == "wheel_lock"}
+    assert locked == {"LR", "RR"}
+    assert run.dataset["slip_ratio"].values.min() >= -1.0 - 1e-3
+
+
+@pytest.mark.xfail(strict=True, reason="not explained: on this 67 kg car with 7 kg wheels a "
+                   "0.7 g braking (no lock) moves 109.8 N to the front axle against the closed "
+                   "form's 102.2 N, (m a h + sum J a / r) / l, +7.4 %; the example's is within "
+                   "2 % (tests/test_critical.py, 4 %)")
+def test_braking_without_a_lock_moves_the_closed_forms_load_transfer(car):
+    run = simulate(car, BrakingOptions(decel=0.7 * G))
+    assert run.completed and not run.events, run.events
     s, rec = run.summary(), run.record
     axles, a = rec.extra["axles"], s["steady_deceleration_m_per_s2"]
     spin = sum(w.spin_inertia / w.radius for w in rec.extra["wheels"].values())

@@ -262,8 +262,10 @@ def brake_variables(vm: VehicleMBD, record: RunRecord, m, t) -> dict[str, Variab
     speed = record.extra["brake_speed"]
     return {
         "brake_torque": Variable(("time", "corner"), total[:, None] * np.array(
-            [share[c] for c in vm.corners])[None], "N m", "brake torque on the wheel (about "
-            "its spin axis, against its rolling; reacted on the upright)"),
+            [share[c] for c in vm.corners])[None], "N m", "brake torque asked of the wheel "
+            "(about its spin axis, against its rolling; reacted on the upright; a friction "
+            "torque: applied in full while the wheel turns, fading at a lock, "
+            "drivers.friction_share)"),
         "target_speed": Variable(("time",), np.array(
             [speed(x) if x >= m.brake_start else m.speed_at(x) for x in t]), "m/s",
             "the speed controllers' target")}

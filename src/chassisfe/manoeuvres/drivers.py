@@ -10,7 +10,8 @@ frame (engine and differential, as ``tyre_force.add_rear_drive``); the steering 
   following a decreasing speed (T_brake = max(0, -T), with T = m a r + K_p e + K_i int e the
   controller's torque: the feed-forward m a r of the target deceleration a plus a PI correction
   on the speed error against the target speed ramp), split by the front share ``bias`` between
-  the axles and equally left and right.
+  the axles and equally left and right; a friction torque, which fades as a wheel stops
+  (:func:`friction_share`): a locked wheel stays locked, it is not turned backwards.
 - :class:`SlipRatioDrive`: the rear drive torque that holds the rear tyres' mean slip ratio at
   a target (the tyre law's peak): T = r sum F_x(F_z, kappa*) + K_p e + K_i int e, the
   feed-forward the tyres' force at the target slip at their current loads, e = kappa* - kappa,
@@ -50,8 +51,9 @@ def add_brakes(vm: VehicleMBD, wheels: dict[str, Wheel], drive: TorqueDrive, bia
 
     def brake(mbs, t, c):
         total = max(0.0, -drive.torque(mbs, t))
-        _, _, R, _ = _state(mbs, wheels[c].node)
-        return share[c] * total * R[:, 2]            # forward rolling is about -axis
+        _, _, R, om = _state(mbs, wheels[c].node)
+        axis = R[:, 2]                                 # forward rolling is about -axis
+        return share[c] * total * friction_share(-float(om @ axis)) * axis
     for c, w in wheels.items():
         caliper = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=w.upright,
                                                     localPosition=[0.0, 0.0, 0.0]))
@@ -62,6 +64,18 @@ def add_brakes(vm: VehicleMBD, wheels: dict[str, Wheel], drive: TorqueDrive, bia
             markerNumber=caliper, loadVector=[0, 0, 0],
             loadVectorUserFunction=lambda mbs, t, load, c=c: -brake(mbs, t, c)))
     return share
+
+
+LOCK_SPIN = 0.5     # rad/s: the spin below which a brake's friction torque fades (0.12 m/s)
+
+
+def friction_share(spin: float) -> float:
+    """The share of its torque a brake applies to a wheel spinning forward at ``spin`` (rad/s):
+    a friction torque, against the spin and none at rest, spin / sqrt(spin^2 + LOCK_SPIN^2)
+    (1 - 4e-5 at the 40 rad/s of 10 m/s). A constant torque kept turning a locked wheel
+    backwards: on examples/deck_table's 1 g braking the rear rims ran backwards at up to 3.8
+    times the car's speed, and their angular momentum pitched the car."""
+    return spin / float(np.hypot(spin, LOCK_SPIN))
 
 
 def peak_slip_ratio(tyre: TyreLaw, fz: float) -> tuple[float, float]:
