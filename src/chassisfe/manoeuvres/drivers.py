@@ -72,7 +72,7 @@ LOCK_SPIN = 0.5     # rad/s: the spin below which a brake's friction torque fade
 def friction_share(spin: float) -> float:
     """The share of its torque a brake applies to a wheel spinning forward at ``spin`` (rad/s):
     a friction torque, against the spin and none at rest, spin / sqrt(spin^2 + LOCK_SPIN^2)
-    (1 - 4e-5 at the 40 rad/s of 10 m/s). A constant torque kept turning a locked wheel
+    (1 - 8e-5 at the 40 rad/s of 10 m/s). A constant torque kept turning a locked wheel
     backwards: on examples/deck_table's 1 g braking the rear rims ran backwards at up to 3.8
     times the car's speed, and their angular momentum pitched the car."""
     return spin / float(np.hypot(spin, LOCK_SPIN))
